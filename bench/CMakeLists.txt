@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB ABRADE_MICROBENCH_SOURCES CONFIGURE_DEPENDS micro/*.cpp)
+if(ABRADE_MICROBENCH_SOURCES)
+  add_executable(abrade_microbench ${ABRADE_MICROBENCH_SOURCES})
+  target_link_libraries(abrade_microbench PRIVATE abrade_lib benchmark::benchmark benchmark::benchmark_main)
+endif()

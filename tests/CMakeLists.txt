@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE ABRADE_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp verification/*.cpp)
+add_executable(abrade_tests ${ABRADE_TEST_SOURCES})
+target_link_libraries(abrade_tests PRIVATE abrade_lib GTest::gtest GTest::gtest_main)
+# Tests that write files (CSV curves for docs/) put them under the build tree.
+target_compile_definitions(abrade_tests PRIVATE
+    ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+    ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(abrade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Command-line tests: each runs the real program on a file under tests/cli/.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
+endif()
