@@ -1,0 +1,44 @@
+#pragma once
+/// A sorted set of candidate contacts (pairs within the Verlet skin) with their history
+/// and this step's results. Sphere–sphere and sphere–wall contacts use the same type.
+
+#include "abrade/core/Types.hpp"
+#include "abrade/law/HertzMindlin.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace abrade {
+
+/// What one contact produced this step; read by the force reduction and the wear model.
+struct ContactOutput {
+    Vec3 force = Vec3::Zero(); ///< on the second member of the pair (minus on the first), N
+    Vec3 point = Vec3::Zero(); ///< contact point, midway through the overlap, m
+    Real normalForce = 0;      ///< F_n, N (0 when not touching)
+    Real sliding = 0;          ///< S of this step, m
+    Real stiffness = 0;        ///< k_n + k_s, N/m (time-step estimate)
+    Real overlap = 0;          ///< δ, m (≤ 0 when not touching)
+};
+
+/// Key of a pair: first id in the high word, second in the low word; sorting by key
+/// gives a deterministic order independent of how the pairs were found.
+inline std::uint64_t pairKey(std::int32_t first, std::int32_t second) {
+    return (std::uint64_t(std::uint32_t(first)) << 32) | std::uint32_t(second);
+}
+inline std::int32_t keyFirst(std::uint64_t key) { return std::int32_t(key >> 32); }
+inline std::int32_t keySecond(std::uint64_t key) { return std::int32_t(key & 0xffffffffu); }
+
+/// Candidate pairs, their history and outputs, all indexed alike.
+struct ContactSet {
+    std::vector<std::uint64_t> keys; ///< sorted ascending
+    std::vector<ShearHistory> history;
+    std::vector<ContactOutput> output;
+
+    std::size_t size() const { return keys.size(); }
+
+    /// Replaces the pairs by `sortedKeys`, carrying the history of every pair that was
+    /// already present (a sorted merge); new pairs start with no history.
+    void rebuild(std::vector<std::uint64_t>&& sortedKeys);
+};
+
+} // namespace abrade

@@ -1,0 +1,68 @@
+#pragma once
+/// Hertz–Mindlin (no-slip) contact law with a Coulomb cap, exactly as PFC's `hertz`
+/// model (physics.md §1). One code path for every pair kind: a wall is a body of
+/// infinite radius, so only R* and the pair constants differ.
+
+#include "abrade/core/Types.hpp"
+#include "abrade/law/Material.hpp"
+
+#include <cmath>
+
+namespace abrade {
+
+/// History a contact carries from step to step (the law's `size_history`).
+struct ShearHistory {
+    Vec3 shearForce = Vec3::Zero(); ///< tangential force on body B, world frame, N
+    Real slidingDistance = 0;       ///< accumulated sliding displacement ΣS, m
+    Real frictionalWork = 0;        ///< accumulated frictional work Σ F_s S, J (paper Eq. 2)
+};
+
+/// What the law returns for one contact and one step.
+struct ContactResponse {
+    Vec3 force;           ///< total contact force on body B (minus on A), N
+    Real normalForce;     ///< F_n ≥ 0, N
+    Real sliding;         ///< S of this step: tangential increment removed by the cap, m
+    Real normalStiffness; ///< k_n = dF_n/dδ = 2 E* √(R*δ), N/m (for the time step)
+    Real shearStiffness;  ///< k_s = 8 G* √(R*δ), N/m
+};
+
+/// Turns the stored shear force into the current tangent plane (normal n, unit), keeping
+/// its magnitude, after a twist of `twistAngle` (rad) about n: a rotation of the spring
+/// with the contact, so that a rigidly rotating pair does not load its spring.
+inline void rotateShearForce(Vec3& shearForce, const Vec3& n, Real twistAngle) {
+    const Real before2 = shearForce.squaredNorm();
+    if (before2 == 0) return;
+    Vec3 fs = shearForce - n * n.dot(shearForce);
+    fs += twistAngle * n.cross(fs);
+    const Real after2 = fs.squaredNorm();
+    shearForce = after2 > 0 ? Vec3(fs * std::sqrt(before2 / after2)) : Vec3::Zero();
+}
+
+/// Advances one contact by one step. n: unit normal from A to B; overlap δ > 0;
+/// effRadius R* (R1R2/(R1+R2), or R for a wall); tangentialIncrement: this step's
+/// relative tangential displacement of B with respect to A at the contact point (m).
+/// The stored shear force must already be rotated into the tangent plane of n.
+inline ContactResponse hertzMindlin(const Vec3& n, Real overlap, Real effRadius,
+                                    const Vec3& tangentialIncrement, const PairParams& pair,
+                                    ShearHistory& history) {
+    const Real contactRadius = std::sqrt(effRadius * overlap); // a = √(R*δ)
+    const Real fn = (Real(4) / 3) * pair.eStar * contactRadius * overlap;
+    const Real kn = 2 * pair.eStar * contactRadius;
+    const Real ks = 8 * pair.gStar * contactRadius;
+    Vec3 fs = history.shearForce - ks * tangentialIncrement;
+    const Real fsMax = pair.friction * fn;
+    const Real fs2 = fs.squaredNorm();
+    Real sliding = 0;
+    if (fs2 > fsMax * fsMax) {
+        // Gross sliding: the cap removes (|F_s,trial| − μF_n)/k_s of the increment.
+        const Real trial = std::sqrt(fs2);
+        sliding = (trial - fsMax) / ks;
+        fs *= fsMax / trial;
+        history.slidingDistance += sliding;
+        history.frictionalWork += fsMax * sliding;
+    }
+    history.shearForce = fs;
+    return ContactResponse{fn * n + fs, fn, sliding, kn, ks};
+}
+
+} // namespace abrade

@@ -1,0 +1,147 @@
+/// Contact-list build: Verlet-skin test, body-level grid, member-level filtering, history
+/// carried by sorted keys, and the per-sphere CSR index used by the force reduction.
+
+#include "abrade/sim/Simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace abrade {
+
+namespace {
+
+// Member spheres of body i that can reach the bounding sphere (c, r) of another body.
+void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count, const Vec3& c,
+                 Real reach, std::vector<SphereId>& out) {
+    out.clear();
+    for (SphereId s = first; s < first + count; ++s) {
+        const SphereGeometry& g = spheres.geometry[s];
+        const Real r = g.radius + reach;
+        if ((g.position - c).squaredNorm() < r * r) out.push_back(s);
+    }
+}
+
+// CSR of the contacts of each sphere: entry values come from `entryOf(k, side)`.
+template <class Fn>
+void buildIndex(std::size_t nSpheres, const std::vector<std::uint64_t>& keys, bool bothSides,
+                std::vector<std::int32_t>& start, std::vector<std::int32_t>& entries, Fn entryOf) {
+    start.assign(nSpheres + 1, 0);
+    for (std::uint64_t key : keys) {
+        ++start[keyFirst(key) + 1];
+        if (bothSides) ++start[keySecond(key) + 1];
+    }
+    for (std::size_t s = 0; s < nSpheres; ++s) start[s + 1] += start[s];
+    entries.resize(start[nSpheres]);
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        entries[fill[keyFirst(keys[k])]++] = entryOf(std::int32_t(k), 0);
+        if (bothSides) entries[fill[keySecond(keys[k])]++] = entryOf(std::int32_t(k), 1);
+    }
+}
+
+} // namespace
+
+Real Simulation::maxDisplacementSinceBuild() const {
+    const BodyStore& b = m_bodies;
+    const std::int64_t n = std::int64_t(b.size());
+    Real largest = 0;
+    // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
+    // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
+#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(m_settings.threads)
+    for (std::int64_t i = 0; i < n; ++i) {
+        Real d = (b.position[i] - b.positionAtBuild[i]).norm();
+        if (!b.isLoneSphere[i])
+            d += 2 * b.memberReach[i] *
+                 (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
+        largest = std::max(largest, d);
+    }
+    return largest;
+}
+
+void Simulation::rebuildContactsIfNeeded() {
+    const Real spheres = maxDisplacementSinceBuild();
+    Real walls = 0;
+    for (const PlaneWall& p : m_planes) walls = std::max(walls, p.travelSinceBuild);
+    // Two spheres close their gap by at most 2·max; a sphere and a wall by max + travel.
+    // (NaN positions compare false here; the fault check of the run reports them.)
+    if (2 * spheres > m_settings.skin || spheres + walls > m_settings.skin) buildContacts();
+}
+
+void Simulation::buildContacts() {
+    const Real skin = m_settings.skin;
+    const std::size_t nBodies = m_bodies.size();
+    m_boundCentres = m_bodies.position;
+    m_boundRadii = m_bodies.boundingRadius;
+    m_grid.build(m_boundCentres, m_boundRadii, skin);
+
+    // Sphere pairs, found in parallel, then sorted: the order never depends on threads.
+    const int threads = m_settings.threads;
+    std::vector<std::vector<std::uint64_t>> found(threads);
+#pragma omp parallel num_threads(threads)
+    {
+        std::vector<std::uint64_t>& mine = found[omp_get_thread_num()];
+        std::vector<SphereId> nearA, nearB;
+        const std::int32_t nb = std::int32_t(nBodies);
+#pragma omp for schedule(dynamic, 256)
+        for (std::int32_t chunk = 0; chunk < nb; chunk += 256) {
+            m_grid.forEachPair(chunk, std::min(chunk + 256, nb), [&](std::int32_t i,
+                                                                     std::int32_t j) {
+                if (m_bodies.isLoneSphere[i] && m_bodies.isLoneSphere[j]) {
+                    mine.push_back(pairKey(m_bodies.firstSphere[i], m_bodies.firstSphere[j]));
+                    return;
+                }
+                membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i],
+                            m_bodies.position[j], m_bodies.boundingRadius[j] + skin, nearA);
+                membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j],
+                            m_bodies.position[i], m_bodies.boundingRadius[i] + skin, nearB);
+                for (SphereId a : nearA) {
+                    const SphereGeometry& ga = m_spheres.geometry[a];
+                    for (SphereId b : nearB) {
+                        const SphereGeometry& gb = m_spheres.geometry[b];
+                        const Real reach = ga.radius + gb.radius + skin;
+                        if ((ga.position - gb.position).squaredNorm() < reach * reach)
+                            mine.push_back(pairKey(a, b)); // a < b: bodies i < j own ranges in order
+                    }
+                }
+            });
+        }
+    }
+    std::vector<std::uint64_t> keys;
+    std::size_t total = 0;
+    for (const auto& f : found) total += f.size();
+    keys.reserve(total);
+    for (const auto& f : found) keys.insert(keys.end(), f.begin(), f.end());
+    std::sort(keys.begin(), keys.end());
+    m_sphereContacts.rebuild(std::move(keys));
+
+    // Sphere–plane candidates, generated sphere-major so they come out sorted.
+    std::vector<std::uint64_t> wallKeys;
+    for (std::size_t i = 0; i < nBodies; ++i)
+        for (std::size_t p = 0; p < m_planes.size(); ++p) {
+            const PlaneWall& w = m_planes[p];
+            const Real gap = w.normal.dot(m_bodies.position[i] - w.point);
+            if (gap >= m_bodies.boundingRadius[i] + skin) continue;
+            const SphereId first = m_bodies.firstSphere[i];
+            for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
+                const SphereGeometry& g = m_spheres.geometry[s];
+                if (w.normal.dot(g.position - w.point) < g.radius + skin)
+                    wallKeys.push_back(pairKey(s, std::int32_t(p)));
+            }
+        }
+    std::sort(wallKeys.begin(), wallKeys.end());
+    m_wallContacts.rebuild(std::move(wallKeys));
+
+    buildIndex(m_spheres.size(), m_sphereContacts.keys, true, m_sphereStart, m_sphereEntries,
+               [](std::int32_t k, int side) { return 2 * k + side; });
+    buildIndex(m_spheres.size(), m_wallContacts.keys, false, m_wallStart, m_wallEntries,
+               [](std::int32_t k, int) { return k; });
+
+    m_bodies.positionAtBuild = m_bodies.position;
+    m_bodies.orientationAtBuild = m_bodies.orientation;
+    for (PlaneWall& p : m_planes) p.travelSinceBuild = 0;
+    ++m_buildCount;
+}
+
+} // namespace abrade

@@ -1,0 +1,234 @@
+#include "abrade/sim/Simulation.hpp"
+
+#include "abrade/law/RayleighTimeStep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace abrade {
+
+Simulation::Simulation(const SimulationSettings& settings) : m_settings(settings) {
+    if (!(settings.damping >= 0 && settings.damping < 1))
+        throw std::invalid_argument("damping must lie in [0, 1)");
+    if (settings.threads < 1) throw std::invalid_argument("threads must be >= 1");
+}
+
+MaterialId Simulation::addMaterial(const Material& material) {
+    m_materials.push_back(material);
+    const std::size_t n = m_materials.size();
+    m_pairParams.assign(n * n, PairParams{});
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = 0; b < n; ++b)
+            if (!(m_materials[a].rigid && m_materials[b].rigid))
+                m_pairParams[a * n + b] = mixMaterials(m_materials[a], m_materials[b]);
+    return MaterialId(n - 1);
+}
+
+BodyId Simulation::addBody(const BodyDescription& d) {
+    if (d.members.empty()) throw std::invalid_argument("a body needs at least one sphere");
+    if (d.material < 0 || std::size_t(d.material) >= m_materials.size())
+        throw std::invalid_argument("unknown material id");
+    const BodyId id = BodyId(m_bodies.size());
+    BodyStore& b = m_bodies;
+    const Quat q = d.orientation.normalized();
+    b.position.push_back(d.position);
+    b.orientation.push_back(q);
+    b.velocity.push_back(d.velocity);
+    b.angularVelocity.push_back(d.angularVelocity);
+    // L = R I Rᵀ ω in the world frame.
+    const Vec3 bodyOmega = q.conjugate() * d.angularVelocity;
+    b.angularMomentum.push_back(q * Vec3(d.principalInertia.cwiseProduct(bodyOmega)));
+    b.mass.push_back(d.mass);
+    b.principalInertia.push_back(d.principalInertia);
+    const bool lone = d.members.size() == 1 && d.members[0].localCentre.norm() == 0;
+    b.isLoneSphere.push_back(lone ? 1 : 0);
+    b.contactForce.push_back(Vec3::Zero());
+    b.contactTorque.push_back(Vec3::Zero());
+    b.appliedForce.push_back(Vec3::Zero());
+    b.appliedTorque.push_back(Vec3::Zero());
+    b.motion.push_back(Motion::Free);
+    b.firstSphere.push_back(SphereId(m_spheres.size()));
+    b.sphereCount.push_back(std::int32_t(d.members.size()));
+    Real reach = 0, bound = 0;
+    for (const MemberSphere& m : d.members) {
+        if (!(m.radius > 0)) throw std::invalid_argument("sphere radius must be > 0");
+        reach = std::max(reach, m.localCentre.norm());
+        bound = std::max(bound, m.localCentre.norm() + m.radius);
+        m_spheres.geometry.push_back(SphereGeometry{d.position + q * m.localCentre, m.radius});
+        m_spheres.motion.push_back(SphereMotion{
+            d.velocity + d.angularVelocity.cross(q * m.localCentre), d.angularVelocity});
+        m_spheres.body.push_back(id);
+        m_spheres.material.push_back(d.material);
+        m_spheres.localPosition.push_back(m.localCentre);
+        m_spheres.force.push_back(Vec3::Zero());
+        m_spheres.torque.push_back(Vec3::Zero());
+    }
+    b.memberReach.push_back(reach);
+    b.boundingRadius.push_back(bound);
+    b.positionAtBuild.push_back(d.position);
+    b.orientationAtBuild.push_back(q);
+    m_prepared = false;
+    return id;
+}
+
+BodyId Simulation::addSphere(const Vec3& centre, Real radius, MaterialId material,
+                             const Vec3& velocity) {
+    if (material < 0 || std::size_t(material) >= m_materials.size())
+        throw std::invalid_argument("unknown material id");
+    BodyDescription d;
+    d.members = {MemberSphere{Vec3::Zero(), radius}};
+    d.mass = m_materials[material].density * (4.0 / 3.0) * std::numbers::pi * radius * radius *
+             radius;
+    d.principalInertia = Vec3::Constant(0.4 * d.mass * radius * radius);
+    d.position = centre;
+    d.velocity = velocity;
+    d.material = material;
+    return addBody(d);
+}
+
+PlaneId Simulation::addPlane(const Vec3& point, const Vec3& normal, MaterialId material) {
+    if (material < 0 || std::size_t(material) >= m_materials.size())
+        throw std::invalid_argument("unknown material id");
+    if (!(normal.norm() > 0)) throw std::invalid_argument("plane normal must be non-zero");
+    m_planes.push_back(PlaneWall{point, normal.normalized(), material});
+    m_prepared = false;
+    return PlaneId(m_planes.size() - 1);
+}
+
+void Simulation::setMotion(BodyId body, Motion motion, const Vec3& velocity,
+                           const Vec3& angularVelocity) {
+    m_bodies.motion.at(body) = motion;
+    const bool still = motion == Motion::Fixed;
+    m_bodies.velocity[body] = still ? Vec3::Zero() : velocity;
+    m_bodies.angularVelocity[body] = still ? Vec3::Zero() : angularVelocity;
+}
+
+void Simulation::setAppliedLoad(BodyId body, const Vec3& force, const Vec3& torque) {
+    m_bodies.appliedForce.at(body) = force;
+    m_bodies.appliedTorque.at(body) = torque;
+}
+
+void Simulation::setPlaneVelocity(PlaneId plane, const Vec3& velocity) {
+    m_planes.at(plane).velocity = velocity;
+}
+
+void Simulation::prepare() {
+    if (m_settings.skin <= 0) {
+        Real rmin = std::numeric_limits<Real>::infinity();
+        for (const SphereGeometry& g : m_spheres.geometry) rmin = std::min(rmin, g.radius);
+        m_settings.skin = std::isfinite(rmin) ? 0.1 * rmin : 1e-3;
+    }
+    updateMemberSpheres();
+    buildContacts();
+    if (m_dt == 0 || !m_settings.fixedTimeStep) updateTimeStep();
+    m_prepared = true;
+}
+
+void Simulation::updateTimeStep() {
+    m_dt = m_settings.fixedTimeStep ? *m_settings.fixedTimeStep
+                                    : m_settings.safetyFactor * criticalTimeStep();
+}
+
+Real Simulation::timeStep() {
+    if (!m_prepared) prepare();
+    return m_dt;
+}
+
+Real Simulation::criticalTimeStep() const {
+    Real critical = std::numeric_limits<Real>::infinity();
+    for (std::size_t s = 0; s < m_spheres.size(); ++s) {
+        const Material& m = m_materials[m_spheres.material[s]];
+        critical = std::min(critical, rayleighTimeStep(m_spheres.geometry[s].radius,
+                                                       m.shearModulus, m.poisson, m.density));
+    }
+    // Contact-based estimate √(m/K), √(I/K_rot) from the current contact stiffnesses
+    // (physics.md §4): Hertz stiffness grows with force, so this tightens under load.
+    std::vector<Real> stiffness(m_bodies.size(), 0), rotational(m_bodies.size(), 0);
+    auto add = [&](std::int32_t sphere, const ContactOutput& out) {
+        const BodyId b = m_spheres.body[sphere];
+        stiffness[b] += out.stiffness;
+        rotational[b] += out.stiffness * (out.point - m_bodies.position[b]).squaredNorm();
+    };
+    for (std::size_t k = 0; k < m_sphereContacts.size(); ++k) {
+        add(keyFirst(m_sphereContacts.keys[k]), m_sphereContacts.output[k]);
+        add(keySecond(m_sphereContacts.keys[k]), m_sphereContacts.output[k]);
+    }
+    for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
+        add(keyFirst(m_wallContacts.keys[k]), m_wallContacts.output[k]);
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+        if (m_bodies.motion[b] != Motion::Free) continue;
+        if (stiffness[b] > 0) critical = std::min(critical, std::sqrt(m_bodies.mass[b] / stiffness[b]));
+        if (rotational[b] > 0)
+            critical = std::min(critical, std::sqrt(m_bodies.principalInertia[b].minCoeff() /
+                                                    rotational[b]));
+    }
+    return critical;
+}
+
+void Simulation::step() {
+    if (!m_prepared) prepare();
+    computeContactForces();
+    reduceForces();
+    integrateBodies();
+    updateMemberSpheres();
+    rebuildContactsIfNeeded();
+    m_time += m_dt;
+    ++m_stepCount;
+    if (!m_settings.fixedTimeStep && m_stepCount % m_settings.timeStepRecheckInterval == 0)
+        updateTimeStep();
+}
+
+void Simulation::run(std::int64_t steps) {
+    for (std::int64_t i = 0; i < steps; ++i) step();
+}
+
+SimulationStats Simulation::stats() const {
+    SimulationStats s;
+    s.time = m_time;
+    // Serial sums in index order: the figures do not depend on the thread count.
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+        const Real m = m_bodies.mass[b];
+        s.kineticEnergy += 0.5 * m * m_bodies.velocity[b].squaredNorm();
+        if (m_bodies.isLoneSphere[b]) {
+            s.kineticEnergy +=
+                0.5 * m_bodies.principalInertia[b][0] * m_bodies.angularVelocity[b].squaredNorm();
+        } else {
+            s.kineticEnergy += 0.5 * m_bodies.angularVelocity[b].dot(m_bodies.angularMomentum[b]);
+        }
+    }
+    Real contactForceSum = 0;
+    for (const ContactOutput& o : m_sphereContacts.output)
+        if (o.overlap > 0) {
+            ++s.sphereContacts;
+            contactForceSum += o.force.norm();
+        }
+    for (const ContactOutput& o : m_wallContacts.output)
+        if (o.overlap > 0) {
+            ++s.wallContacts;
+            contactForceSum += o.force.norm();
+        }
+    const std::size_t contacts = s.sphereContacts + s.wallContacts;
+    Real unbalancedSum = 0;
+    std::size_t freeBodies = 0;
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+        if (m_bodies.motion[b] != Motion::Free) continue;
+        const Vec3 net = m_bodies.contactForce[b] + m_bodies.appliedForce[b] +
+                         m_bodies.mass[b] * m_settings.gravity;
+        unbalancedSum += net.norm();
+        s.maxUnbalancedRatio = std::max(s.maxUnbalancedRatio, net.norm());
+        ++freeBodies;
+    }
+    if (contacts > 0 && contactForceSum > 0 && freeBodies > 0) {
+        const Real meanContact = contactForceSum / Real(contacts);
+        s.meanUnbalancedRatio = unbalancedSum / Real(freeBodies) / meanContact;
+        s.maxUnbalancedRatio /= meanContact;
+    } else {
+        s.maxUnbalancedRatio = 0; // no contact force to compare with (documented)
+    }
+    return s;
+}
+
+} // namespace abrade

@@ -1,0 +1,126 @@
+#pragma once
+/// The simulation: owns the stores, the walls and the contact sets, and advances them
+/// one time step at a time (step() reads as the list of stages of DESIGN.md).
+
+#include "abrade/contact/BodyGrid.hpp"
+#include "abrade/contact/ContactSet.hpp"
+#include "abrade/contact/PlaneWall.hpp"
+#include "abrade/law/Material.hpp"
+#include "abrade/sim/SimulationSettings.hpp"
+#include "abrade/state/BodyStore.hpp"
+#include "abrade/state/SphereStore.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace abrade {
+
+/// A member sphere of a body being added: centre in the body (principal) frame.
+struct MemberSphere {
+    Vec3 localCentre;
+    Real radius;
+};
+
+/// Everything needed to add a rigid body; mass properties come from shape/ (voxels).
+struct BodyDescription {
+    std::vector<MemberSphere> members;   ///< body frame, origin at the centroid
+    Real mass = 0;                       ///< kg
+    Vec3 principalInertia = Vec3::Zero(); ///< kg m², body axes
+    Vec3 position = Vec3::Zero();        ///< centroid, world
+    Quat orientation = Quat::Identity(); ///< body → world
+    Vec3 velocity = Vec3::Zero();
+    Vec3 angularVelocity = Vec3::Zero(); ///< world frame
+    MaterialId material = 0;
+};
+
+/// Index of a plane wall.
+using PlaneId = std::int32_t;
+
+class Simulation {
+public:
+    explicit Simulation(const SimulationSettings& settings);
+
+    /// Adds a material; walls and bodies refer to it by the returned id.
+    MaterialId addMaterial(const Material& material);
+    /// Adds a rigid body (a clump of member spheres) and returns its id.
+    BodyId addBody(const BodyDescription& body);
+    /// Adds a lone sphere body of the material's density.
+    BodyId addSphere(const Vec3& centre, Real radius, MaterialId material,
+                     const Vec3& velocity = Vec3::Zero());
+    /// Adds an infinite plane wall (particles on the side the normal points to).
+    PlaneId addPlane(const Vec3& point, const Vec3& normal, MaterialId material);
+
+    /// Sets how a body moves; for Prescribed, it moves at (velocity, angularVelocity).
+    void setMotion(BodyId body, Motion motion, const Vec3& velocity = Vec3::Zero(),
+                   const Vec3& angularVelocity = Vec3::Zero());
+    /// Sets a constant external force and torque on a body (damped like contact forces).
+    void setAppliedLoad(BodyId body, const Vec3& force, const Vec3& torque = Vec3::Zero());
+    /// Sets the translation velocity of a plane wall.
+    void setPlaneVelocity(PlaneId plane, const Vec3& velocity);
+
+    /// Advances the state by one time step.
+    void step();
+    /// Advances by n steps.
+    void run(std::int64_t steps);
+
+    Real time() const { return m_time; }
+    std::int64_t stepCount() const { return m_stepCount; }
+    /// The time step in use (s); estimated on the first step when automatic.
+    Real timeStep();
+    /// The critical time step estimate of the current state (before the safety factor), s.
+    Real criticalTimeStep() const;
+    /// Current whole-simulation figures.
+    SimulationStats stats() const;
+
+    const BodyStore& bodies() const { return m_bodies; }
+    const SphereStore& spheres() const { return m_spheres; }
+    const std::vector<PlaneWall>& planes() const { return m_planes; }
+    const std::vector<Material>& materials() const { return m_materials; }
+    const ContactSet& sphereContacts() const { return m_sphereContacts; }
+    const ContactSet& wallContacts() const { return m_wallContacts; }
+    /// Number of contact-list builds so far.
+    std::int64_t buildCount() const { return m_buildCount; }
+    const SimulationSettings& settings() const { return m_settings; }
+
+private:
+    // The stages of one step, in order.
+    void computeContactForces();
+    void reduceForces();
+    void integrateBodies();
+    void updateMemberSpheres();
+    void rebuildContactsIfNeeded();
+
+    void prepare();
+    void buildContacts();
+    Real maxDisplacementSinceBuild() const;
+    void updateTimeStep();
+    const PairParams& pairParams(MaterialId a, MaterialId b) const {
+        return m_pairParams[std::size_t(a) * m_materials.size() + std::size_t(b)];
+    }
+
+    SimulationSettings m_settings;
+    std::vector<Material> m_materials;
+    std::vector<PairParams> m_pairParams; ///< materials × materials, row-major
+    BodyStore m_bodies;
+    SphereStore m_spheres;
+    std::vector<PlaneWall> m_planes;
+
+    ContactSet m_sphereContacts; ///< keys (sphere a, sphere b), a < b, different bodies
+    ContactSet m_wallContacts;   ///< keys (sphere, plane)
+    // For the deterministic reduction: the contacts of each sphere, CSR. An entry of
+    // m_sphereEntries is 2·pair + side (side 1: the sphere is the pair's second member).
+    std::vector<std::int32_t> m_sphereStart, m_sphereEntries;
+    std::vector<std::int32_t> m_wallStart, m_wallEntries;
+    BodyGrid m_grid;
+    std::vector<Vec3> m_boundCentres; ///< scratch for the grid
+    std::vector<Real> m_boundRadii;
+
+    Real m_dt = 0;
+    Real m_time = 0;
+    std::int64_t m_stepCount = 0;
+    std::int64_t m_buildCount = 0;
+    bool m_prepared = false;
+};
+
+} // namespace abrade

@@ -1,0 +1,31 @@
+#pragma once
+/// Run-wide numerical settings of a Simulation, in SI units.
+
+#include "abrade/core/Types.hpp"
+
+#include <optional>
+
+namespace abrade {
+
+/// Settings fixed when a Simulation is created.
+struct SimulationSettings {
+    Vec3 gravity = Vec3::Zero(); ///< m/s², not damped (physics.md §2)
+    Real damping = 0;            ///< local damping α in [0, 1) (physics.md §2)
+    Real skin = 0;               ///< Verlet skin, m; 0: a tenth of the smallest sphere radius
+    std::optional<Real> fixedTimeStep; ///< s; nullopt: automatic (physics.md §4)
+    Real safetyFactor = 0.2;           ///< fraction of the critical step used when automatic
+    int timeStepRecheckInterval = 100; ///< steps between re-estimates of the critical step
+    int threads = 1;                   ///< OpenMP threads; results do not depend on it
+};
+
+/// Whole-simulation figures of the current state (the CSV time series).
+struct SimulationStats {
+    Real time = 0;                  ///< s
+    Real kineticEnergy = 0;         ///< translational + rotational, J (half-step velocities)
+    std::size_t sphereContacts = 0; ///< sphere–sphere contacts with overlap > 0
+    std::size_t wallContacts = 0;   ///< sphere–wall contacts with overlap > 0
+    Real meanUnbalancedRatio = 0;   ///< mean |net force| of free bodies / mean |contact force|
+    Real maxUnbalancedRatio = 0;    ///< max |net force| of free bodies / mean |contact force|
+};
+
+} // namespace abrade
