@@ -5,7 +5,12 @@
 
 namespace abrade::app {
 
-/// Adds every subcommand (run, bench, ...) to the application.
-void registerCommands(CLI::App& app);
+/// `abrade bench`: the shared benchmark cases (BenchCommand.cpp).
+void registerBenchCommand(CLI::App& app);
+
+/// Adds every subcommand to the application.
+inline void registerCommands(CLI::App& app) {
+    registerBenchCommand(app);
+}
 
 } // namespace abrade::app

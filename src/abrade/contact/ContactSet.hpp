@@ -10,14 +10,12 @@
 
 namespace abrade {
 
-/// What one contact produced this step; read by the force reduction and the wear model.
+/// What one contact produced this step (besides its force, which goes straight to the
+/// reduction buffers); read by statistics, the time-step estimate and the wear model.
 struct ContactOutput {
-    Vec3 force = Vec3::Zero(); ///< on the second member of the pair (minus on the first), N
-    Vec3 point = Vec3::Zero(); ///< contact point, midway through the overlap, m
-    Real normalForce = 0;      ///< F_n, N (0 when not touching)
-    Real sliding = 0;          ///< S of this step, m
-    Real stiffness = 0;        ///< k_n + k_s, N/m (time-step estimate)
-    Real overlap = 0;          ///< δ, m (≤ 0 when not touching)
+    Real normalForce = 0; ///< F_n, N (0 when not touching)
+    Real sliding = 0;     ///< S of this step, m
+    Real overlap = 0;     ///< δ, m (0 when not touching)
 };
 
 /// Key of a pair: first id in the high word, second in the low word; sorting by key

@@ -32,10 +32,21 @@ struct ContactResponse {
 inline void rotateShearForce(Vec3& shearForce, const Vec3& n, Real twistAngle) {
     const Real before2 = shearForce.squaredNorm();
     if (before2 == 0) return;
-    Vec3 fs = shearForce - n * n.dot(shearForce);
+    const Real normal = n.dot(shearForce);
+    Vec3 fs = shearForce - n * normal;
     fs += twistAngle * n.cross(fs);
-    const Real after2 = fs.squaredNorm();
-    shearForce = after2 > 0 ? Vec3(fs * std::sqrt(before2 / after2)) : Vec3::Zero();
+    // |fs|² = (before2 − normal²)(1 + twist²) = before2 (1 + u): rescale by (1 + u)^(−1/2).
+    // The tangent plane turns little per step, so u is tiny and a 4-term series (error
+    // below 3e-21 for |u| < 1e-5) replaces the square root.
+    const Real twist2 = twistAngle * twistAngle;
+    const Real u = twist2 - (normal * normal / before2) * (1 + twist2);
+    if (!(1 + u > 0)) {
+        shearForce.setZero(); // the spring lay along the new normal
+        return;
+    }
+    const Real scale = std::abs(u) < 1e-5 ? 1 - u * (0.5 - u * (0.375 - 0.3125 * u))
+                                          : 1 / std::sqrt(1 + u);
+    shearForce = fs * scale;
 }
 
 /// Advances one contact by one step. n: unit normal from A to B; overlap δ > 0;

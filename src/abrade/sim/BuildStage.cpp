@@ -23,24 +23,6 @@ void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
     }
 }
 
-// CSR of the contacts of each sphere: entry values come from `entryOf(k, side)`.
-template <class Fn>
-void buildIndex(std::size_t nSpheres, const std::vector<std::uint64_t>& keys, bool bothSides,
-                std::vector<std::int32_t>& start, std::vector<std::int32_t>& entries, Fn entryOf) {
-    start.assign(nSpheres + 1, 0);
-    for (std::uint64_t key : keys) {
-        ++start[keyFirst(key) + 1];
-        if (bothSides) ++start[keySecond(key) + 1];
-    }
-    for (std::size_t s = 0; s < nSpheres; ++s) start[s + 1] += start[s];
-    entries.resize(start[nSpheres]);
-    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-        entries[fill[keyFirst(keys[k])]++] = entryOf(std::int32_t(k), 0);
-        if (bothSides) entries[fill[keySecond(keys[k])]++] = entryOf(std::int32_t(k), 1);
-    }
-}
-
 } // namespace
 
 Real Simulation::maxDisplacementSinceBuild() const {
@@ -133,10 +115,11 @@ void Simulation::buildContacts() {
     std::sort(wallKeys.begin(), wallKeys.end());
     m_wallContacts.rebuild(std::move(wallKeys));
 
-    buildIndex(m_spheres.size(), m_sphereContacts.keys, true, m_sphereStart, m_sphereEntries,
-               [](std::int32_t k, int side) { return 2 * k + side; });
-    buildIndex(m_spheres.size(), m_wallContacts.keys, false, m_wallStart, m_wallEntries,
-               [](std::int32_t k, int) { return k; });
+    m_partitions.build(m_sphereContacts.keys, m_spheres.size());
+    m_wallLoads.assign(m_wallContacts.size(), ForcePartitions::Accumulator{});
+    m_wallStart.assign(m_spheres.size() + 1, 0);
+    for (std::uint64_t key : m_wallContacts.keys) ++m_wallStart[keyFirst(key) + 1];
+    for (std::size_t s = 0; s < m_spheres.size(); ++s) m_wallStart[s + 1] += m_wallStart[s];
 
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;

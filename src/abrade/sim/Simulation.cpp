@@ -145,22 +145,43 @@ Real Simulation::criticalTimeStep() const {
                                                        m.shearModulus, m.poisson, m.density));
     }
     // Contact-based estimate √(m/K), √(I/K_rot) from the current contact stiffnesses
-    // (physics.md §4): Hertz stiffness grows with force, so this tightens under load.
+    // k_n + k_s = (2E* + 8G*)√(R*δ) (physics.md §4): Hertz stiffness grows with force, so
+    // this tightens under load.
     std::vector<Real> stiffness(m_bodies.size(), 0), rotational(m_bodies.size(), 0);
-    auto add = [&](std::int32_t sphere, const ContactOutput& out) {
+    auto add = [&](SphereId sphere, Real k, const Vec3& point) {
         const BodyId b = m_spheres.body[sphere];
-        stiffness[b] += out.stiffness;
-        rotational[b] += out.stiffness * (out.point - m_bodies.position[b]).squaredNorm();
+        stiffness[b] += k;
+        rotational[b] += k * (point - m_bodies.position[b]).squaredNorm();
     };
     for (std::size_t k = 0; k < m_sphereContacts.size(); ++k) {
-        add(keyFirst(m_sphereContacts.keys[k]), m_sphereContacts.output[k]);
-        add(keySecond(m_sphereContacts.keys[k]), m_sphereContacts.output[k]);
+        const Real overlap = m_sphereContacts.output[k].overlap;
+        if (overlap <= 0) continue;
+        const SphereId a = keyFirst(m_sphereContacts.keys[k]);
+        const SphereId b = keySecond(m_sphereContacts.keys[k]);
+        const SphereGeometry& ga = m_spheres.geometry[a];
+        const SphereGeometry& gb = m_spheres.geometry[b];
+        const PairParams& pair = pairParams(m_spheres.material[a], m_spheres.material[b]);
+        const Real effRadius = ga.radius * gb.radius / (ga.radius + gb.radius);
+        const Real kContact = (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(effRadius * overlap);
+        const Vec3 point = ga.position + (gb.position - ga.position).normalized() *
+                                             (ga.radius - 0.5 * overlap);
+        add(a, kContact, point);
+        add(b, kContact, point);
     }
-    for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
-        add(keyFirst(m_wallContacts.keys[k]), m_wallContacts.output[k]);
+    for (std::size_t k = 0; k < m_wallContacts.size(); ++k) {
+        const Real overlap = m_wallContacts.output[k].overlap;
+        if (overlap <= 0) continue;
+        const SphereId s = keyFirst(m_wallContacts.keys[k]);
+        const PlaneWall& w = m_planes[keySecond(m_wallContacts.keys[k])];
+        const SphereGeometry& g = m_spheres.geometry[s];
+        const PairParams& pair = pairParams(w.material, m_spheres.material[s]);
+        add(s, (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(g.radius * overlap),
+            g.position - w.normal * (g.radius - 0.5 * overlap));
+    }
     for (std::size_t b = 0; b < m_bodies.size(); ++b) {
         if (m_bodies.motion[b] != Motion::Free) continue;
-        if (stiffness[b] > 0) critical = std::min(critical, std::sqrt(m_bodies.mass[b] / stiffness[b]));
+        if (stiffness[b] > 0)
+            critical = std::min(critical, std::sqrt(m_bodies.mass[b] / stiffness[b]));
         if (rotational[b] > 0)
             critical = std::min(critical, std::sqrt(m_bodies.principalInertia[b].minCoeff() /
                                                     rotational[b]));
@@ -200,16 +221,16 @@ SimulationStats Simulation::stats() const {
         }
     }
     Real contactForceSum = 0;
-    for (const ContactOutput& o : m_sphereContacts.output)
-        if (o.overlap > 0) {
-            ++s.sphereContacts;
-            contactForceSum += o.force.norm();
-        }
-    for (const ContactOutput& o : m_wallContacts.output)
-        if (o.overlap > 0) {
-            ++s.wallContacts;
-            contactForceSum += o.force.norm();
-        }
+    auto count = [&](const ContactSet& set, std::size_t& n) {
+        for (std::size_t k = 0; k < set.size(); ++k)
+            if (set.output[k].overlap > 0) {
+                ++n;
+                contactForceSum += std::hypot(set.output[k].normalForce,
+                                              set.history[k].shearForce.norm());
+            }
+    };
+    count(m_sphereContacts, s.sphereContacts);
+    count(m_wallContacts, s.wallContacts);
     const std::size_t contacts = s.sphereContacts + s.wallContacts;
     Real unbalancedSum = 0;
     std::size_t freeBodies = 0;

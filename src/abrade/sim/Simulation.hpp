@@ -4,6 +4,7 @@
 
 #include "abrade/contact/BodyGrid.hpp"
 #include "abrade/contact/ContactSet.hpp"
+#include "abrade/contact/ForcePartitions.hpp"
 #include "abrade/contact/PlaneWall.hpp"
 #include "abrade/law/Material.hpp"
 #include "abrade/sim/SimulationSettings.hpp"
@@ -108,10 +109,10 @@ private:
 
     ContactSet m_sphereContacts; ///< keys (sphere a, sphere b), a < b, different bodies
     ContactSet m_wallContacts;   ///< keys (sphere, plane)
-    // For the deterministic reduction: the contacts of each sphere, CSR. An entry of
-    // m_sphereEntries is 2·pair + side (side 1: the sphere is the pair's second member).
-    std::vector<std::int32_t> m_sphereStart, m_sphereEntries;
-    std::vector<std::int32_t> m_wallStart, m_wallEntries;
+    ForcePartitions m_partitions; ///< reduction buffers of the sphere–sphere pairs
+    std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
+    /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
+    std::vector<std::int32_t> m_wallStart;
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;

@@ -1,0 +1,65 @@
+#include "abrade/contact/ForcePartitions.hpp"
+
+#include "abrade/contact/ContactSet.hpp"
+
+#include <algorithm>
+
+namespace abrade {
+
+void ForcePartitions::build(std::span<const std::uint64_t> keys, std::size_t nSpheres) {
+    const std::int32_t nPairs = std::int32_t(keys.size());
+    const std::int32_t parts = (nPairs + kPairsPerPartition - 1) / kPairsPerPartition;
+    m_firstPair.resize(parts + 1);
+    m_bufferStart.assign(parts + 1, 0);
+    m_pairSlots.resize(keys.size());
+    std::vector<std::vector<std::int32_t>> touched(parts);
+    for (std::int32_t p = 0; p < parts; ++p) {
+        const std::int32_t first = p * kPairsPerPartition;
+        const std::int32_t end = std::min(nPairs, first + kPairsPerPartition);
+        m_firstPair[p] = first;
+        std::vector<std::int32_t>& spheres = touched[p];
+        for (std::int32_t k = first; k < end; ++k) {
+            spheres.push_back(keyFirst(keys[k]));
+            spheres.push_back(keySecond(keys[k]));
+        }
+        std::sort(spheres.begin(), spheres.end());
+        spheres.erase(std::unique(spheres.begin(), spheres.end()), spheres.end());
+        auto slotOf = [&](std::int32_t s) {
+            return std::int32_t(std::lower_bound(spheres.begin(), spheres.end(), s) -
+                                spheres.begin());
+        };
+        for (std::int32_t k = first; k < end; ++k)
+            m_pairSlots[k] = {slotOf(keyFirst(keys[k])), slotOf(keySecond(keys[k]))};
+        m_bufferStart[p + 1] = m_bufferStart[p] + std::int64_t(spheres.size());
+    }
+    m_firstPair[parts] = nPairs;
+    m_storage.resize(std::size_t(m_bufferStart[parts]));
+
+    m_slotStart.assign(nSpheres + 1, 0);
+    for (const auto& spheres : touched)
+        for (std::int32_t s : spheres) ++m_slotStart[s + 1];
+    for (std::size_t s = 0; s < nSpheres; ++s) m_slotStart[s + 1] += m_slotStart[s];
+    m_slots.resize(std::size_t(m_slotStart[nSpheres]));
+    std::vector<std::int32_t> fill(m_slotStart.begin(), m_slotStart.end() - 1);
+    for (std::int32_t p = 0; p < parts; ++p)
+        for (std::size_t i = 0; i < touched[p].size(); ++i)
+            m_slots[fill[touched[p][i]]++] = m_bufferStart[p] + std::int64_t(i);
+}
+
+ForcePartitions::Accumulator* ForcePartitions::clearedBuffer(std::int32_t p) {
+    Accumulator* begin = m_storage.data() + m_bufferStart[p];
+    std::fill(begin, m_storage.data() + m_bufferStart[p + 1], Accumulator{});
+    return begin;
+}
+
+ForcePartitions::Accumulator ForcePartitions::gather(std::int32_t sphere) const {
+    Accumulator sum;
+    for (std::int32_t c = m_slotStart[sphere]; c < m_slotStart[sphere + 1]; ++c) {
+        const Accumulator& a = m_storage[std::size_t(m_slots[c])];
+        sum.force += a.force;
+        sum.torque += a.torque;
+    }
+    return sum;
+}
+
+} // namespace abrade

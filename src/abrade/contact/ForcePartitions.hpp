@@ -1,0 +1,56 @@
+#pragma once
+/// Force buffers for the deterministic reduction of pair forces onto spheres.
+///
+/// The sorted pair list is cut into partitions of kPairsPerPartition consecutive pairs,
+/// a number that depends on the list only, never on the thread count. Each partition
+/// scatters the forces of its pairs into its own compact buffer (one slot per distinct
+/// sphere its pairs touch); threads take whole partitions. A sphere's force is then the
+/// sum of its slots over the partitions that touch it, in partition order: the same
+/// additions in the same order for 1, 2 or any number of threads, hence bit-identical
+/// results (DESIGN.md example 7). Memory and work are O(pairs) whatever the sphere order.
+
+#include "abrade/core/Types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace abrade {
+
+class ForcePartitions {
+public:
+    /// Force and torque (about the sphere centre) gathered by one sphere.
+    struct Accumulator {
+        Vec3 force = Vec3::Zero();
+        Vec3 torque = Vec3::Zero();
+    };
+
+    static constexpr std::int32_t kPairsPerPartition = 2048;
+
+    /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres.
+    void build(std::span<const std::uint64_t> keys, std::size_t nSpheres);
+
+    std::int32_t count() const { return std::int32_t(m_firstPair.size()) - 1; }
+    std::int32_t firstPair(std::int32_t p) const { return m_firstPair[p]; }
+    std::int32_t endPair(std::int32_t p) const { return m_firstPair[p + 1]; }
+
+    /// The zeroed buffer of partition p; pair k writes to its slots pairSlots(k).
+    Accumulator* clearedBuffer(std::int32_t p);
+    /// Slots of the two spheres of pair k in its partition's buffer.
+    const std::array<std::int32_t, 2>& pairSlots(std::int64_t k) const { return m_pairSlots[k]; }
+
+    /// Sum, in partition order, of what the partitions touching `sphere` gathered.
+    Accumulator gather(std::int32_t sphere) const;
+
+private:
+    std::vector<std::int32_t> m_firstPair;   ///< partition p holds pairs [first[p], first[p+1])
+    std::vector<std::int64_t> m_bufferStart; ///< offset of p's buffer in m_storage
+    std::vector<Accumulator> m_storage;
+    std::vector<std::array<std::int32_t, 2>> m_pairSlots;
+    // CSR: storage indices of the slots of sphere s, in partition order.
+    std::vector<std::int32_t> m_slotStart;
+    std::vector<std::int64_t> m_slots;
+};
+
+} // namespace abrade

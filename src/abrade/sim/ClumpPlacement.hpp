@@ -1,0 +1,24 @@
+#pragma once
+/// Turning a clump template into a body of the simulation.
+
+#include "abrade/shape/ClumpTemplate.hpp"
+#include "abrade/sim/Simulation.hpp"
+
+namespace abrade {
+
+/// The body of a clump of `shape` (body frame) with uniform `density`, centroid at
+/// `position` and body → world rotation `orientation`.
+inline BodyDescription placeClump(const ClumpTemplate& shape, Real density, const Vec3& position,
+                                  const Quat& orientation, MaterialId material) {
+    BodyDescription d;
+    d.members.reserve(shape.spheres.size());
+    for (const Sphere& s : shape.spheres) d.members.push_back(MemberSphere{s.centre, s.radius});
+    d.mass = density * shape.volume;
+    d.principalInertia = density * shape.principalMomentsPerDensity;
+    d.position = position;
+    d.orientation = orientation;
+    d.material = material;
+    return d;
+}
+
+} // namespace abrade
