@@ -1,0 +1,243 @@
+#include "abrade/io/BenchState.hpp"
+
+#include "abrade/core/Error.hpp"
+#include "abrade/io/GzLineReader.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstddef>
+#include <fmt/format.h>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace abrade {
+namespace {
+
+/// Largest accepted | |q| - 1 | of a clump orientation: far above the 1e-10 left by the
+/// file's 10 significant digits, far below any quaternion that was not meant to be unit.
+constexpr Real kQuaternionNormTolerance = 1e-6;
+
+std::vector<std::string_view> splitFields(std::string_view line) {
+    std::vector<std::string_view> fields;
+    constexpr std::string_view kSpace = " \t\r\v\f";
+    std::size_t start = line.find_first_not_of(kSpace);
+    while (start != std::string_view::npos) {
+        const std::size_t end = line.find_first_of(kSpace, start);
+        fields.push_back(line.substr(start, end - start));
+        start = end == std::string_view::npos ? end : line.find_first_not_of(kSpace, end);
+    }
+    return fields;
+}
+
+/// The whole of `text` as a finite double, or nothing.
+std::optional<Real> parseFiniteReal(std::string_view text) {
+    // from_chars rejects a leading '+', which a hand-edited file may well have.
+    if (text.size() > 1 && text.front() == '+') text.remove_prefix(1);
+    Real value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+        return std::nullopt;
+    }
+    return value;
+}
+
+/// The whole of `text` as a non-negative integer, or nothing.
+std::optional<std::size_t> parseCount(std::string_view text) {
+    std::size_t value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc() || end != text.data() + text.size() || text.empty()) {
+        return std::nullopt;
+    }
+    return value;
+}
+
+[[noreturn]] void fail(const GzLineReader& reader, long line, std::string_view what) {
+    throw InputError(fmt::format("{}:{}: {}", reader.path().string(), line, what));
+}
+
+[[noreturn]] void fail(const GzLineReader& reader, std::string_view what) {
+    fail(reader, reader.lineNumber(), what);
+}
+
+/// The first line: '#', then words, some of them KEY=VALUE.
+class Header {
+public:
+    Header(GzLineReader& reader, std::string_view expectedForm) : m_reader(reader) {
+        std::string line;
+        if (!reader.nextLine(line)) {
+            fail(m_reader, 1,
+                 fmt::format("expected a header line {}, found an empty file", expectedForm));
+        }
+        const std::size_t first = line.find_first_not_of(" \t");
+        if (first == std::string::npos || line[first] != '#') {
+            fail(m_reader, fmt::format("expected a header line {}", expectedForm));
+        }
+        for (const std::string_view word : splitFields(std::string_view(line).substr(first + 1))) {
+            m_words.emplace_back(word);
+            const std::size_t equals = word.find('=');
+            if (equals == std::string_view::npos) continue;
+            const std::string key(word.substr(0, equals));
+            if (!m_values.emplace(key, std::string(word.substr(equals + 1))).second) {
+                fail(m_reader, fmt::format("header key {} is given twice", key));
+            }
+        }
+    }
+
+    std::size_t count(const std::string& key) const {
+        const std::string& text = valueOf(key, "<count>");
+        const std::optional<std::size_t> value = parseCount(text);
+        if (!value) {
+            fail(m_reader, 1, fmt::format("header key {}='{}': expected a count >= 0", key, text));
+        }
+        return *value;
+    }
+
+    Real length(const std::string& key) const {
+        const std::string& text = valueOf(key, "<length>");
+        const std::optional<Real> value = parseFiniteReal(text);
+        if (!value || *value <= 0) {
+            fail(m_reader, 1,
+                 fmt::format("header key {}='{}': expected a length > 0 (m)", key, text));
+        }
+        return *value;
+    }
+
+    /// The count k of the words "k template lines".
+    std::size_t templateLineCount() const {
+        for (std::size_t i = 0; i + 1 < m_words.size(); ++i) {
+            if (m_words[i + 1] != "template") continue;
+            const std::optional<std::size_t> value = parseCount(m_words[i]);
+            if (value && *value > 0) return *value;
+        }
+        fail(m_reader, 1, "expected '<k> template lines' with k >= 1 in the header");
+    }
+
+private:
+    const std::string& valueOf(const std::string& key, std::string_view form) const {
+        const auto found = m_values.find(key);
+        if (found == m_values.end()) {
+            fail(m_reader, 1, fmt::format("expected header key {}={}", key, form));
+        }
+        return found->second;
+    }
+
+    const GzLineReader& m_reader;
+    std::vector<std::string> m_words;
+    std::map<std::string, std::string> m_values;
+};
+
+/// Next line that is not blank; false at the end of the file.
+bool nextDataLine(GzLineReader& reader, std::string& line) {
+    while (reader.nextLine(line)) {
+        if (line.find_first_not_of(" \t\r\v\f") != std::string::npos) return true;
+    }
+    return false;
+}
+
+/// The K numbers of a data line of form `form` (e.g. "x y z r").
+template <std::size_t K>
+std::array<Real, K> parseNumbers(const GzLineReader& reader, const std::string& line,
+                                 std::string_view form) {
+    const std::vector<std::string_view> fields = splitFields(line);
+    if (fields.size() != K) {
+        fail(reader,
+             fmt::format("expected {} numbers '{}', found {} fields", K, form, fields.size()));
+    }
+    std::array<Real, K> values{};
+    for (std::size_t i = 0; i < K; ++i) {
+        const std::optional<Real> value = parseFiniteReal(fields[i]);
+        if (!value) {
+            fail(reader, fmt::format("field {} '{}' of '{}': expected a finite number", i + 1,
+                                     fields[i], form));
+        }
+        values[i] = *value;
+    }
+    return values;
+}
+
+void requirePositive(const GzLineReader& reader, Real value, std::string_view name) {
+    if (value <= 0) fail(reader, fmt::format("expected {} > 0, found {}", name, value));
+}
+
+/// Fails at the end of the file if fewer than `expected` lines of `what` were read.
+void requireComplete(const GzLineReader& reader, std::size_t found, std::size_t expected,
+                     std::string_view what, std::string_view headerKey) {
+    if (found < expected) {
+        fail(reader, fmt::format("file ends after {} {} lines, expected {} ({})", found, what,
+                                 expected, headerKey));
+    }
+}
+
+} // namespace
+
+SphereState readSphereState(const std::filesystem::path& path) {
+    GzLineReader reader(path);
+    const Header header(reader, "'# ... N=<n> L=<L> H=<H> ; x y z r [m]'");
+    const std::size_t n = header.count("N");
+    SphereState state;
+    state.boxSide = header.length("L");
+    state.boxHeight = header.length("H");
+    state.centres.reserve(n);
+    state.radii.reserve(n);
+
+    std::string line;
+    while (nextDataLine(reader, line)) {
+        if (state.radii.size() == n) {
+            fail(reader, fmt::format("expected no more than N={} sphere lines", n));
+        }
+        const auto v = parseNumbers<4>(reader, line, "x y z r");
+        requirePositive(reader, v[3], "radius r");
+        state.centres.emplace_back(v[0], v[1], v[2]);
+        state.radii.push_back(v[3]);
+    }
+    requireComplete(reader, state.radii.size(), n, "sphere", fmt::format("N={}", n));
+    return state;
+}
+
+ClumpState readClumpState(const std::filesystem::path& path) {
+    GzLineReader reader(path);
+    const Header header(reader, "'# B2 NC=<nc> L=<L> H=<H> ; <k> template lines dx dy dz r, "
+                                "then cx cy cz qw qx qy qz scale'");
+    const std::size_t clumpCount = header.count("NC");
+    const std::size_t templateCount = header.templateLineCount();
+    ClumpState state;
+    state.boxSide = header.length("L");
+    state.boxHeight = header.length("H");
+
+    std::string line;
+    while (state.templateRadii.size() < templateCount && nextDataLine(reader, line)) {
+        const auto v = parseNumbers<4>(reader, line, "dx dy dz r");
+        requirePositive(reader, v[3], "template radius r");
+        state.templateCentres.emplace_back(v[0], v[1], v[2]);
+        state.templateRadii.push_back(v[3]);
+    }
+    requireComplete(reader, state.templateRadii.size(), templateCount, "template",
+                    fmt::format("{} template lines in the header", templateCount));
+
+    state.positions.reserve(clumpCount);
+    state.orientations.reserve(clumpCount);
+    state.scales.reserve(clumpCount);
+    while (nextDataLine(reader, line)) {
+        if (state.scales.size() == clumpCount) {
+            fail(reader, fmt::format("expected no more than NC={} clump lines", clumpCount));
+        }
+        const auto v = parseNumbers<8>(reader, line, "cx cy cz qw qx qy qz scale");
+        const Quat q(v[3], v[4], v[5], v[6]);
+        if (std::abs(q.norm() - 1) > kQuaternionNormTolerance) {
+            fail(reader,
+                 fmt::format("expected a unit quaternion qw qx qy qz, found norm {}", q.norm()));
+        }
+        requirePositive(reader, v[7], "scale");
+        state.positions.emplace_back(v[0], v[1], v[2]);
+        state.orientations.push_back(q.normalized());
+        state.scales.push_back(v[7]);
+    }
+    requireComplete(reader, state.scales.size(), clumpCount, "clump",
+                    fmt::format("NC={}", clumpCount));
+    return state;
+}
+
+} // namespace abrade
