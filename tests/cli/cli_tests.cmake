@@ -1,0 +1,31 @@
+# Command-line tests: each runs the real program on a file under tests/cli/. Included from
+# tests/CMakeLists.txt.
+#
+# Every file under bad/ is good/tiny.toml with one defect, and its first line
+# "# expect: <regex>" says what the error message must match; the unit test
+# ExperimentBadFiles checks the same lines against the loader directly.
+
+set(ABRADE_CLI_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(ABRADE_CLI_OUT ${CMAKE_BINARY_DIR}/cli-out)
+
+file(GLOB ABRADE_CLI_BAD_FILES CONFIGURE_DEPENDS ${ABRADE_CLI_DIR}/bad/*.toml)
+foreach(input IN LISTS ABRADE_CLI_BAD_FILES)
+  get_filename_component(name ${input} NAME_WE)
+  add_test(NAME cli_bad_${name}
+           COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DINPUT=${input}
+                   -DOUT=${ABRADE_CLI_OUT}/bad_${name}
+                   -P ${ABRADE_CLI_DIR}/expect_input_error.cmake)
+endforeach()
+
+# A file that does not exist cannot carry its own expectation.
+add_test(NAME cli_bad_missing_file
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
+                 -DINPUT=${ABRADE_CLI_DIR}/bad/missing_file.toml
+                 "-DEXPECT=missing_file.toml: cannot read the experiment file: no such file"
+                 -DOUT=${ABRADE_CLI_OUT}/bad_missing_file
+                 -P ${ABRADE_CLI_DIR}/expect_input_error.cmake)
+
+add_test(NAME cli_good_tiny
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
+                 -DINPUT=${ABRADE_CLI_DIR}/good/tiny.toml -DOUT=${ABRADE_CLI_OUT}/good_tiny
+                 -P ${ABRADE_CLI_DIR}/expect_success.cmake)

@@ -1,0 +1,44 @@
+# Runs `ABRADE run INPUT --out OUT` and checks the three promises the program makes on bad
+# input: exit code 2, one message "abrade: error: ..." matching EXPECT, and nothing created at
+# OUT. When EXPECT is not given, it is the regular expression on INPUT's "# expect: " line.
+#
+#   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> [-DEXPECT=<regex>]
+#         -P expect_input_error.cmake
+
+foreach(variable ABRADE INPUT OUT)
+  if(NOT DEFINED ${variable})
+    message(FATAL_ERROR "expect_input_error.cmake: -D${variable}=... is required")
+  endif()
+endforeach()
+
+if(NOT DEFINED EXPECT)
+  file(STRINGS "${INPUT}" EXPECT LIMIT_COUNT 1 REGEX "^# expect: ")
+  if(EXPECT STREQUAL "")
+    message(FATAL_ERROR "${INPUT} has no '# expect: <regex>' line")
+  endif()
+  string(REGEX REPLACE "^# expect: " "" EXPECT "${EXPECT}")
+endif()
+
+# A fresh output directory: it must still not exist when the program has failed.
+file(REMOVE_RECURSE "${OUT}")
+
+execute_process(
+  COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}"
+  RESULT_VARIABLE exit_code
+  OUTPUT_VARIABLE standard_output
+  ERROR_VARIABLE standard_error
+  TIMEOUT 60)
+set(output "${standard_output}${standard_error}")
+
+if(NOT exit_code STREQUAL "2")
+  message(FATAL_ERROR "expected exit code 2 (bad input), got '${exit_code}'. Output:\n${output}")
+endif()
+if(NOT output MATCHES "abrade: error: ")
+  message(FATAL_ERROR "expected a line 'abrade: error: ...'. Output:\n${output}")
+endif()
+if(NOT output MATCHES "${EXPECT}")
+  message(FATAL_ERROR "expected the message to match\n  ${EXPECT}\nOutput:\n${output}")
+endif()
+if(EXISTS "${OUT}")
+  message(FATAL_ERROR "expected nothing written on bad input, but ${OUT} exists")
+endif()
