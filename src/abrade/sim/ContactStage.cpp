@@ -12,11 +12,6 @@ namespace {
 
 using Accumulator = ForcePartitions::Accumulator;
 
-// Velocity of the material point at p of a sphere's body.
-inline Vec3 pointVelocity(const SphereMotion& m, const Vec3& centre, const Vec3& p) {
-    return m.velocity + m.angularVelocity.cross(p - centre);
-}
-
 // One law code path for every pair: geometry in, force on B out (DESIGN.md example 4).
 // n points from A to B; relativeVelocity is that of B's material point w.r.t. A's.
 inline Vec3 applyLaw(const Vec3& n, Real overlap, Real effRadius, const Vec3& relativeVelocity,
@@ -65,9 +60,11 @@ void Simulation::computeContactForces() {
             const Vec3 n = d * (1 / dist);
             const Real overlap = reach - dist;
             const Real armA = ga.radius - 0.5 * overlap, armB = gb.radius - 0.5 * overlap;
-            const Vec3 point = ga.position + n * armA;
-            const Vec3 relative = pointVelocity(motion[b], gb.position, point) -
-                                  pointVelocity(motion[a], ga.position, point);
+            // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
+            // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
+            const Vec3 relative =
+                motion[b].velocity - motion[a].velocity -
+                (armB * motion[b].angularVelocity + armA * motion[a].angularVelocity).cross(n);
             const Real meanSpin =
                 0.5 * n.dot(motion[a].angularVelocity + motion[b].angularVelocity);
             const Vec3 f = applyLaw(n, overlap, ga.radius * gb.radius / reach, relative, meanSpin,
@@ -103,8 +100,9 @@ void Simulation::computeContactForces() {
             continue;
         }
         const Real arm = g.radius - 0.5 * overlap;
-        const Vec3 point = g.position - w.normal * arm;
-        const Vec3 relative = pointVelocity(motion[s], g.position, point) - w.velocity;
+        // The sphere's material point at p = x − arm·n moves at v − arm ω × n.
+        const Vec3 relative =
+            motion[s].velocity - arm * motion[s].angularVelocity.cross(w.normal) - w.velocity;
         const Real meanSpin = 0.5 * w.normal.dot(motion[s].angularVelocity);
         const Vec3 f = applyLaw(w.normal, overlap, g.radius, relative, meanSpin,
                                 pairParams(w.material, material[s]), dt, wallHistory[k],
