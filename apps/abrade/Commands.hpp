@@ -8,8 +8,12 @@ namespace abrade::app {
 /// `abrade bench`: the shared benchmark cases (BenchCommand.cpp).
 void registerBenchCommand(CLI::App& app);
 
+/// `abrade run`: runs an experiment file (RunCommand.cpp).
+void registerRunCommand(CLI::App& app);
+
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
+    registerRunCommand(app);
     registerBenchCommand(app);
 }
 

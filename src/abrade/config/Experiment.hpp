@@ -5,6 +5,7 @@
 /// behind its defaults are described in docs/experiment-file.md.
 
 #include "abrade/core/Types.hpp"
+#include "abrade/shape/Sphere.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -69,14 +70,6 @@ struct BoxConfig {
     MaterialId material = 0;
 };
 
-/// One member sphere of the clump template, in the frame the file gives it (about any origin).
-struct MemberSphere {
-    /// Centre (m).
-    Vec3 centre = Vec3::Zero();
-    /// Radius (m), > 0.
-    Real radius = 0;
-};
-
 /// [particles]: how many clumps of which shape and material to drop.
 struct ParticlesConfig {
     /// Number of clumps, >= 1.
@@ -90,7 +83,7 @@ struct ParticlesConfig {
     Real scaleMax = 1;
     /// The clump template at scale 1, at least one sphere. A lone sphere
     /// (shape = { radius = r }) is one member at the origin.
-    std::vector<MemberSphere> spheres;
+    std::vector<Sphere> spheres; ///< in the frame the file gives them (about any origin)
 };
 
 /// [output]: where and how often to write.
@@ -123,7 +116,7 @@ struct ExperimentConfig {
 /// smallest scale. It sets the default skin and bounds the critical time step.
 inline Real smallestSphereRadius(const ParticlesConfig& particles) {
     Real smallest = particles.spheres.empty() ? Real(0) : particles.spheres.front().radius;
-    for (const MemberSphere& sphere : particles.spheres) {
+    for (const Sphere& sphere : particles.spheres) {
         smallest = std::min(smallest, sphere.radius);
     }
     return smallest * particles.scaleMin;

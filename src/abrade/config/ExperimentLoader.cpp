@@ -97,7 +97,7 @@ BoxConfig parseBox(const TomlReader& root, const std::vector<MaterialConfig>& ma
 
 /// The clump template of [particles]: either `shape = { radius = r }` or `spheres = [[x, y, z,
 /// r], ...]`.
-std::vector<MemberSphere> parseClumpTemplate(const TomlReader& section) {
+std::vector<Sphere> parseClumpTemplate(const TomlReader& section) {
     const bool hasShape = section.has("shape");
     const bool hasSpheres = section.has("spheres");
     if (hasShape && hasSpheres) {
@@ -105,19 +105,19 @@ std::vector<MemberSphere> parseClumpTemplate(const TomlReader& section) {
     }
     if (hasShape) {
         const TomlReader shape = section.table("shape", {"radius"});
-        return {MemberSphere{Vec3::Zero(), shape.real("radius", Interval::positive())}};
+        return {Sphere{Vec3::Zero(), shape.real("radius", Interval::positive())}};
     }
     if (!hasSpheres) {
         section.fail("spheres", "missing (expected 'spheres' = [[x, y, z, r], ...] or 'shape' = "
                                 "{ radius = r })");
     }
     const toml::array& list = section.array("spheres");
-    std::vector<MemberSphere> spheres;
+    std::vector<Sphere> spheres;
     spheres.reserve(list.size());
     for (std::size_t i = 0; i < list.size(); ++i) {
         const std::string path = fmt::format("{}[{}]", section.keyPath("spheres"), i);
         const toml::array& sphere = section.arrayAt(list[i], path, 4);
-        MemberSphere member;
+        Sphere member;
         for (int axis = 0; axis < 3; ++axis) {
             member.centre[axis] = section.realAt(sphere[axis], fmt::format("{}[{}]", path, axis));
         }

@@ -11,8 +11,7 @@ namespace abrade {
 inline BodyDescription placeClump(const ClumpTemplate& shape, Real density, const Vec3& position,
                                   const Quat& orientation, MaterialId material) {
     BodyDescription d;
-    d.members.reserve(shape.spheres.size());
-    for (const Sphere& s : shape.spheres) d.members.push_back(MemberSphere{s.centre, s.radius});
+    d.members = shape.spheres;
     d.mass = density * shape.volume;
     d.principalInertia = density * shape.principalMomentsPerDensity;
     d.position = position;

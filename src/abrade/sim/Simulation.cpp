@@ -43,7 +43,7 @@ BodyId Simulation::addBody(const BodyDescription& d) {
     b.angularMomentum.push_back(q * Vec3(d.principalInertia.cwiseProduct(bodyOmega)));
     b.mass.push_back(d.mass);
     b.principalInertia.push_back(d.principalInertia);
-    const bool lone = d.members.size() == 1 && d.members[0].localCentre.norm() == 0;
+    const bool lone = d.members.size() == 1 && d.members[0].centre.norm() == 0;
     b.isLoneSphere.push_back(lone ? 1 : 0);
     b.contactForce.push_back(Vec3::Zero());
     b.contactTorque.push_back(Vec3::Zero());
@@ -53,16 +53,16 @@ BodyId Simulation::addBody(const BodyDescription& d) {
     b.firstSphere.push_back(SphereId(m_spheres.size()));
     b.sphereCount.push_back(std::int32_t(d.members.size()));
     Real reach = 0, bound = 0;
-    for (const MemberSphere& m : d.members) {
+    for (const Sphere& m : d.members) {
         if (!(m.radius > 0)) throw std::invalid_argument("sphere radius must be > 0");
-        reach = std::max(reach, m.localCentre.norm());
-        bound = std::max(bound, m.localCentre.norm() + m.radius);
-        m_spheres.geometry.push_back(SphereGeometry{d.position + q * m.localCentre, m.radius});
+        reach = std::max(reach, m.centre.norm());
+        bound = std::max(bound, m.centre.norm() + m.radius);
+        m_spheres.geometry.push_back(SphereGeometry{d.position + q * m.centre, m.radius});
         m_spheres.motion.push_back(SphereMotion{
-            d.velocity + d.angularVelocity.cross(q * m.localCentre), d.angularVelocity});
+            d.velocity + d.angularVelocity.cross(q * m.centre), d.angularVelocity});
         m_spheres.body.push_back(id);
         m_spheres.material.push_back(d.material);
-        m_spheres.localPosition.push_back(m.localCentre);
+        m_spheres.localPosition.push_back(m.centre);
         m_spheres.force.push_back(Vec3::Zero());
         m_spheres.torque.push_back(Vec3::Zero());
     }
@@ -79,7 +79,7 @@ BodyId Simulation::addSphere(const Vec3& centre, Real radius, MaterialId materia
     if (material < 0 || std::size_t(material) >= m_materials.size())
         throw std::invalid_argument("unknown material id");
     BodyDescription d;
-    d.members = {MemberSphere{Vec3::Zero(), radius}};
+    d.members = {Sphere{Vec3::Zero(), radius}};
     d.mass = m_materials[material].density * (4.0 / 3.0) * std::numbers::pi * radius * radius *
              radius;
     d.principalInertia = Vec3::Constant(0.4 * d.mass * radius * radius);

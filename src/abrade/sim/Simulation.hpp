@@ -7,6 +7,7 @@
 #include "abrade/contact/ForcePartitions.hpp"
 #include "abrade/contact/PlaneWall.hpp"
 #include "abrade/law/Material.hpp"
+#include "abrade/shape/Sphere.hpp"
 #include "abrade/sim/SimulationSettings.hpp"
 #include "abrade/state/BodyStore.hpp"
 #include "abrade/state/SphereStore.hpp"
@@ -17,15 +18,9 @@
 
 namespace abrade {
 
-/// A member sphere of a body being added: centre in the body (principal) frame.
-struct MemberSphere {
-    Vec3 localCentre;
-    Real radius;
-};
-
 /// Everything needed to add a rigid body; mass properties come from shape/ (voxels).
 struct BodyDescription {
-    std::vector<MemberSphere> members;   ///< body frame, origin at the centroid
+    std::vector<Sphere> members;         ///< body frame, origin at the centroid
     Real mass = 0;                       ///< kg
     Vec3 principalInertia = Vec3::Zero(); ///< kg m², body axes
     Vec3 position = Vec3::Zero();        ///< centroid, world
