@@ -17,33 +17,40 @@ namespace detail {
 /// and the body-frame angular momentum turns by −φ. The angle is φ = 2 atan(θ/2),
 /// θ = L_axis h / I_axis (a Cayley step): within θ³/12 of the exact θ, an exact rotation
 /// (so |L| and L_axis are kept), and free of trigonometric calls.
-inline void rotor(int axis, Quat& q, Vec3& bodyMomentum, const Vec3& inertia, Real h) {
-    const Real t = Real(0.5) * bodyMomentum[axis] * h / inertia[axis];
+inline void rotor(int axis, Quat& q, Vec3& bodyMomentum, const Vec3& inverseInertia, Real h) {
+    const Real t = Real(0.5) * bodyMomentum[axis] * h * inverseInertia[axis];
     const Real inv = 1 / (1 + t * t);
     const Real c = (1 - t * t) * inv, s = 2 * t * inv;
     const int i = (axis + 1) % 3, j = (axis + 2) % 3;
     const Real li = bodyMomentum[i], lj = bodyMomentum[j];
     bodyMomentum[i] = c * li + s * lj;
     bodyMomentum[j] = -s * li + c * lj;
-    // q ← q ⊗ (1, t e_axis), normalised by the caller once per step.
-    Quat r(1, 0, 0, 0);
-    r.coeffs()[axis] = t; // Eigen's coeffs() are (x, y, z, w)
-    q = q * r;
+    // q ← q ⊗ (1, t e_axis), written out (the factor is sparse); the caller normalises q
+    // once per step. With (i, j) the cyclic successors of the axis:
+    // w' = w − t q_axis, q'_axis = q_axis + t w, q'_i = q_i + t q_j, q'_j = q_j − t q_i.
+    Eigen::Matrix<Real, 4, 1>& c4 = q.coeffs(); // (x, y, z, w)
+    const Real w = c4[3], qa = c4[axis], qi = c4[i], qj = c4[j];
+    c4[3] = w - t * qa;
+    c4[axis] = qa + t * w;
+    c4[i] = qi + t * qj;
+    c4[j] = qj - t * qi;
 }
 
 } // namespace detail
 
 /// Advances orientation q (body → world) over dt with world angular momentum
-/// `worldMomentum` held constant (no torque during the drift). Returns the body-frame
-/// angular momentum at the end, from which ω follows.
-inline Vec3 freeRotation(Quat& q, const Vec3& worldMomentum, const Vec3& inertia, Real dt) {
+/// `worldMomentum` held constant (no torque during the drift). `inverseInertia`: the
+/// inverse principal moments. Returns the body-frame angular momentum at the end, from
+/// which ω follows.
+inline Vec3 freeRotation(Quat& q, const Vec3& worldMomentum, const Vec3& inverseInertia,
+                         Real dt) {
     Vec3 lb = q.conjugate() * worldMomentum;
     const Real half = Real(0.5) * dt;
-    detail::rotor(0, q, lb, inertia, half);
-    detail::rotor(1, q, lb, inertia, half);
-    detail::rotor(2, q, lb, inertia, dt);
-    detail::rotor(1, q, lb, inertia, half);
-    detail::rotor(0, q, lb, inertia, half);
+    detail::rotor(0, q, lb, inverseInertia, half);
+    detail::rotor(1, q, lb, inverseInertia, half);
+    detail::rotor(2, q, lb, inverseInertia, dt);
+    detail::rotor(1, q, lb, inverseInertia, half);
+    detail::rotor(0, q, lb, inverseInertia, half);
     q.normalize();
     return lb;
 }

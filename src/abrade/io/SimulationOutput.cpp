@@ -35,7 +35,7 @@ void SimulationOutput::writeSeriesRow(Simulation& sim) {
     m_series.addRow(row);
 }
 
-void SimulationOutput::writeFrame(const Simulation& sim) {
+void SimulationOutput::writeFrame(Simulation& sim) {
     if (!m_particles) return;
     const SphereStore& spheres = sim.spheres();
     std::vector<Vec3> centres(spheres.size()), velocities(spheres.size());

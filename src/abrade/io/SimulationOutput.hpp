@@ -23,7 +23,7 @@ public:
     /// Appends a row of Simulation::stats() and the time step.
     void writeSeriesRow(Simulation& sim);
     /// Writes a VTK frame of spheres and walls and adds it to the collections.
-    void writeFrame(const Simulation& sim);
+    void writeFrame(Simulation& sim);
     /// Completes series.csv (renames it from .partial).
     void finish();
 

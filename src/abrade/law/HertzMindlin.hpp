@@ -30,22 +30,22 @@ struct ContactResponse {
 /// its magnitude, after a twist of `twistAngle` (rad) about n: a rotation of the spring
 /// with the contact, so that a rigidly rotating pair does not load its spring.
 inline void rotateShearForce(Vec3& shearForce, const Vec3& n, Real twistAngle) {
+    // Branch-free (selects only), so that a loop over contacts vectorises.
     const Real before2 = shearForce.squaredNorm();
-    if (before2 == 0) return;
     const Real normal = n.dot(shearForce);
     Vec3 fs = shearForce - n * normal;
     fs += twistAngle * n.cross(fs);
     // |fs|² = (before2 − normal²)(1 + twist²) = before2 (1 + u): rescale by (1 + u)^(−1/2).
     // The tangent plane turns little per step, so u is tiny and a 4-term series (error
-    // below 3e-21 for |u| < 1e-5) replaces the square root.
+    // below 3e-21 for |u| < 1e-5) stands in for the square root. A zero spring (before2 =
+    // 0, so normal = 0 and fs = 0) stays zero whatever the scale; a spring lying along
+    // the new normal (1 + u ≤ 0) is cut.
     const Real twist2 = twistAngle * twistAngle;
-    const Real u = twist2 - (normal * normal / before2) * (1 + twist2);
-    if (!(1 + u > 0)) {
-        shearForce.setZero(); // the spring lay along the new normal
-        return;
-    }
-    const Real scale = std::abs(u) < 1e-5 ? 1 - u * (0.5 - u * (0.375 - 0.3125 * u))
-                                          : 1 / std::sqrt(1 + u);
+    const Real u = twist2 - (normal * normal / (before2 > 0 ? before2 : Real(1))) * (1 + twist2);
+    const Real onePlusU = 1 + u;
+    const Real series = 1 - u * (0.5 - u * (0.375 - 0.3125 * u));
+    const Real exact = 1 / std::sqrt(onePlusU > 0 ? onePlusU : Real(1));
+    const Real scale = onePlusU > 0 ? (std::abs(u) < 1e-5 ? series : exact) : Real(0);
     shearForce = fs * scale;
 }
 
@@ -62,16 +62,15 @@ inline ContactResponse hertzMindlin(const Vec3& n, Real overlap, Real effRadius,
     const Real ks = 8 * pair.gStar * contactRadius;
     Vec3 fs = history.shearForce - ks * tangentialIncrement;
     const Real fsMax = pair.friction * fn;
-    const Real fs2 = fs.squaredNorm();
-    Real sliding = 0;
-    if (fs2 > fsMax * fsMax) {
-        // Gross sliding: the cap removes (|F_s,trial| − μF_n)/k_s of the increment.
-        const Real trial = std::sqrt(fs2);
-        sliding = (trial - fsMax) / ks;
-        fs *= fsMax / trial;
-        history.slidingDistance += sliding;
-        history.frictionalWork += fsMax * sliding;
-    }
+    // Gross sliding when |F_s,trial| > μF_n: the cap removes (|F_s,trial| − μF_n)/k_s of
+    // the increment. Written with selects only, so that contact loops vectorise.
+    const Real trial2 = fs.squaredNorm();
+    const bool slides = trial2 > fsMax * fsMax;
+    const Real trial = std::sqrt(trial2);
+    const Real sliding = slides ? (trial - fsMax) / (ks > 0 ? ks : Real(1)) : Real(0);
+    fs *= slides ? fsMax / trial : Real(1);
+    history.slidingDistance += sliding;
+    history.frictionalWork += fsMax * sliding;
     history.shearForce = fs;
     return ContactResponse{fn * n + fs, fn, sliding, kn, ks};
 }

@@ -52,6 +52,7 @@ void Simulation::rebuildContactsIfNeeded() {
 }
 
 void Simulation::buildContacts() {
+    placeAllMembers();
     const Real skin = m_settings.skin;
     const std::size_t nBodies = m_bodies.size();
     m_boundCentres = m_bodies.position;
@@ -120,6 +121,22 @@ void Simulation::buildContacts() {
     m_wallStart.assign(m_spheres.size() + 1, 0);
     for (std::uint64_t key : m_wallContacts.keys) ++m_wallStart[keyFirst(key) + 1];
     for (std::size_t s = 0; s < m_spheres.size(); ++s) m_wallStart[s + 1] += m_wallStart[s];
+
+    std::vector<std::uint8_t> active(nBodies, 0);
+    for (std::uint64_t key : m_sphereContacts.keys) {
+        active[m_spheres.body[keyFirst(key)]] = 1;
+        active[m_spheres.body[keySecond(key)]] = 1;
+    }
+    for (std::uint64_t key : m_wallContacts.keys) active[m_spheres.body[keyFirst(key)]] = 1;
+    m_activeBodies.clear();
+    for (std::size_t i = 0; i < nBodies; ++i) {
+        if (active[i]) {
+            m_activeBodies.push_back(BodyId(i));
+        } else {
+            m_bodies.contactForce[i].setZero();
+            m_bodies.contactTorque[i].setZero();
+        }
+    }
 
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;

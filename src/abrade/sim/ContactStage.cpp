@@ -12,6 +12,9 @@ namespace {
 
 using Accumulator = ForcePartitions::Accumulator;
 
+// Pairs handled per vectorised block of the sphere–sphere loop.
+constexpr int kBlock = 64;
+
 // One law code path for every pair: geometry in, force on B out (DESIGN.md example 4).
 // n points from A to B; relativeVelocity is that of B's material point w.r.t. A's.
 inline Vec3 applyLaw(const Vec3& n, Real overlap, Real effRadius, const Vec3& relativeVelocity,
@@ -40,44 +43,75 @@ void Simulation::computeContactForces() {
     const std::uint64_t* keys = m_sphereContacts.keys.data();
     ShearHistory* history = m_sphereContacts.history.data();
     ContactOutput* output = m_sphereContacts.output.data();
+    const PairParams* pairTable = m_pairParams.data();
+    const std::int32_t nMaterials = std::int32_t(m_materials.size());
     const std::int32_t partitions = m_partitions.count();
 
 #pragma omp parallel for schedule(static) num_threads(m_settings.threads)
     for (std::int32_t p = 0; p < partitions; ++p) {
         Accumulator* buffer = m_partitions.clearedBuffer(p);
-        for (std::int64_t k = m_partitions.firstPair(p); k < m_partitions.endPair(p); ++k) {
-            const std::int32_t a = keyFirst(keys[k]), b = keySecond(keys[k]);
-            const SphereGeometry& ga = geometry[a];
-            const SphereGeometry& gb = geometry[b];
-            const Vec3 d = gb.position - ga.position;
-            const Real reach = ga.radius + gb.radius;
-            const Real dist2 = d.squaredNorm();
-            if (dist2 >= reach * reach) {
-                separate(history[k], output[k]);
-                continue;
+        const std::int64_t end = m_partitions.endPair(p);
+        // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
+        // vectorises), then the forces of the touching pairs are scattered in order.
+        for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
+            const int count = int(std::min<std::int64_t>(kBlock, end - start));
+            alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
+            alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
+            alignas(64) Real armsA[kBlock], armsB[kBlock];
+            alignas(64) std::int32_t touching[kBlock];
+#pragma omp simd
+            for (int i = 0; i < count; ++i) {
+                const std::int64_t k = start + i;
+                const std::int32_t a = keyFirst(keys[k]), b = keySecond(keys[k]);
+                const SphereGeometry& ga = geometry[a];
+                const SphereGeometry& gb = geometry[b];
+                const Vec3 d = gb.position - ga.position;
+                const Real reach = ga.radius + gb.radius;
+                const Real dist = std::sqrt(d.squaredNorm());
+                const bool touches = dist < reach;
+                const Vec3 n = d * (1 / dist);
+                const Real overlap = touches ? reach - dist : Real(0);
+                const Real armA = ga.radius - 0.5 * overlap, armB = gb.radius - 0.5 * overlap;
+                // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
+                // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
+                const Vec3 relative =
+                    motion[b].velocity - motion[a].velocity -
+                    (armB * motion[b].angularVelocity + armA * motion[a].angularVelocity)
+                        .cross(n);
+                const Vec3 tangential = relative - n * n.dot(relative);
+                const Real meanSpin =
+                    0.5 * n.dot(motion[a].angularVelocity + motion[b].angularVelocity);
+                ShearHistory h = history[k];
+                rotateShearForce(h.shearForce, n, meanSpin * dt);
+                const ContactResponse r =
+                    hertzMindlin(n, overlap, ga.radius * gb.radius / reach, tangential * dt,
+                                 pairTable[material[a] * nMaterials + material[b]], h);
+                // A candidate that does not touch: no force, and its shear spring is cut.
+                history[k].shearForce = touches ? h.shearForce : Vec3::Zero();
+                history[k].slidingDistance = touches ? h.slidingDistance
+                                                     : history[k].slidingDistance;
+                history[k].frictionalWork = touches ? h.frictionalWork
+                                                    : history[k].frictionalWork;
+                output[k] = touches ? ContactOutput{r.normalForce, r.sliding, overlap}
+                                    : ContactOutput{};
+                const Vec3 f = touches ? r.force : Vec3::Zero();
+                // Both contact arms lie along n, so each torque is −arm · (n × F).
+                const Vec3 nf = n.cross(f);
+                fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
+                tx[i] = nf.x(), ty[i] = nf.y(), tz[i] = nf.z();
+                armsA[i] = armA, armsB[i] = armB;
+                touching[i] = touches;
             }
-            const Real dist = std::sqrt(dist2);
-            const Vec3 n = d * (1 / dist);
-            const Real overlap = reach - dist;
-            const Real armA = ga.radius - 0.5 * overlap, armB = gb.radius - 0.5 * overlap;
-            // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
-            // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
-            const Vec3 relative =
-                motion[b].velocity - motion[a].velocity -
-                (armB * motion[b].angularVelocity + armA * motion[a].angularVelocity).cross(n);
-            const Real meanSpin =
-                0.5 * n.dot(motion[a].angularVelocity + motion[b].angularVelocity);
-            const Vec3 f = applyLaw(n, overlap, ga.radius * gb.radius / reach, relative, meanSpin,
-                                    pairParams(material[a], material[b]), dt, history[k],
-                                    output[k]);
-            // Both contact arms lie along n, so each torque is −arm · (n × F).
-            const Vec3 nf = n.cross(f);
-            Accumulator& accA = buffer[m_partitions.pairSlots(k)[0]];
-            Accumulator& accB = buffer[m_partitions.pairSlots(k)[1]];
-            accA.force -= f;
-            accA.torque -= armA * nf;
-            accB.force += f;
-            accB.torque -= armB * nf;
+            for (int i = 0; i < count; ++i) {
+                if (!touching[i]) continue;
+                const Vec3 f(fx[i], fy[i], fz[i]), nf(tx[i], ty[i], tz[i]);
+                Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
+                Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
+                accA.force -= f;
+                accA.torque -= armsA[i] * nf;
+                accB.force += f;
+                accB.torque -= armsB[i] * nf;
+            }
         }
     }
 
@@ -112,10 +146,12 @@ void Simulation::computeContactForces() {
 }
 
 void Simulation::reduceForces() {
-    const std::int64_t nBodies = std::int64_t(m_bodies.size());
+    // Bodies without candidate contacts had their loads zeroed at the last build.
+    const std::int64_t nActive = std::int64_t(m_activeBodies.size());
     const Accumulator* wallLoads = m_wallLoads.data();
 #pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t b = 0; b < nBodies; ++b) {
+    for (std::int64_t k = 0; k < nActive; ++k) {
+        const BodyId b = m_activeBodies[k];
         const SphereId first = m_bodies.firstSphere[b];
         const Vec3& centre = m_bodies.position[b];
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -126,8 +162,6 @@ void Simulation::reduceForces() {
                 acc.force += wallLoads[k].force;
                 acc.torque += wallLoads[k].torque;
             }
-            m_spheres.force[s] = acc.force;
-            m_spheres.torque[s] = acc.torque;
             force += acc.force;
             torque += acc.torque + (m_spheres.geometry[s].position - centre).cross(acc.force);
         }

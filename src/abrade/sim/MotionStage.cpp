@@ -10,14 +10,15 @@ namespace abrade {
 
 namespace {
 
-inline Real sign(Real x) { return Real((x > 0) - (x < 0)); }
-
 // Local (non-viscous) damping per degree of freedom (physics.md §2):
 // F_i ← F_i − α |F_i| sgn(v_i), with the on-step velocity estimate v + ½ a Δt.
+// (copysign differs from sgn only when the estimate is exactly ±0, where YADE's sgn gives
+// no damping; that needs v_i + ½ a_i Δt to cancel exactly, which has measure zero.)
 inline void dampComponents(Vec3& load, const Vec3& velocity, const Vec3& acceleration, Real alpha,
                            Real dt) {
     for (int i = 0; i < 3; ++i)
-        load[i] -= alpha * std::abs(load[i]) * sign(velocity[i] + 0.5 * dt * acceleration[i]);
+        load[i] -= std::copysign(alpha * std::abs(load[i]),
+                                 velocity[i] + 0.5 * dt * acceleration[i]);
 }
 
 // q ← exp(ω dt) q: a prescribed rotation at constant world angular velocity.
@@ -48,27 +49,32 @@ void Simulation::integrateBodies() {
             break;
         }
         // Translation: gravity is added after damping, so it is not damped.
-        const Real m = b.mass[i];
+        const Real invMass = b.inverseMass[i];
         Vec3 force = b.contactForce[i] + b.appliedForce[i];
-        dampComponents(force, b.velocity[i], force / m + g, alpha, dt);
-        b.velocity[i] += (force / m + g) * dt;
+        dampComponents(force, b.velocity[i], force * invMass + g, alpha, dt);
+        b.velocity[i] += (force * invMass + g) * dt;
         b.position[i] += b.velocity[i] * dt;
 
         Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];
-        const Vec3& inertia = b.principalInertia[i];
         if (lone) {
             // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
-            dampComponents(torque, b.angularVelocity[i], torque / inertia[0], alpha, dt);
-            b.angularVelocity[i] += torque * (dt / inertia[0]);
+            const Real invInertia = b.inverseInertia[i][0];
+            dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
+            b.angularVelocity[i] += torque * (dt * invInertia);
             continue;
         }
         Quat& q = b.orientation[i];
-        const Vec3 angularAcceleration = q * Vec3((q.conjugate() * torque).cwiseQuotient(inertia));
-        dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
-        // Kick the world angular momentum by the full step, then drift the free rotor.
-        b.angularMomentum[i] += torque * dt;
-        const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inertia, dt);
-        b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseQuotient(inertia));
+        const Vec3& inverseInertia = b.inverseInertia[i];
+        if (torque.squaredNorm() != 0) {
+            const Vec3 angularAcceleration =
+                q * Vec3((q.conjugate() * torque).cwiseProduct(inverseInertia));
+            dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
+            // Kick the world angular momentum by the full step...
+            b.angularMomentum[i] += torque * dt;
+        }
+        // ...then drift the free rotor.
+        const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
+        b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
     }
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
@@ -76,27 +82,44 @@ void Simulation::integrateBodies() {
     }
 }
 
-void Simulation::updateMemberSpheres() {
+void Simulation::placeMembers(std::int64_t i) {
     const BodyStore& b = m_bodies;
-    const std::int64_t n = std::int64_t(b.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) {
-        const SphereId first = b.firstSphere[i];
-        const Vec3& x = b.position[i];
-        const Vec3& v = b.velocity[i];
-        const Vec3& w = b.angularVelocity[i];
-        if (b.isLoneSphere[i]) {
-            m_spheres.geometry[first].position = x;
-            m_spheres.motion[first] = SphereMotion{v, w};
-            continue;
-        }
-        const Mat3 rotation = b.orientation[i].toRotationMatrix();
-        for (SphereId s = first; s < first + b.sphereCount[i]; ++s) {
-            const Vec3 offset = rotation * m_spheres.localPosition[s];
-            m_spheres.geometry[s].position = x + offset;
-            m_spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
-        }
+    const SphereId first = b.firstSphere[i];
+    const Vec3& x = b.position[i];
+    const Vec3& v = b.velocity[i];
+    const Vec3& w = b.angularVelocity[i];
+    if (b.isLoneSphere[i]) {
+        m_spheres.geometry[first].position = x;
+        m_spheres.motion[first] = SphereMotion{v, w};
+        return;
     }
+    const Mat3 rotation = b.orientation[i].toRotationMatrix();
+    for (SphereId s = first; s < first + b.sphereCount[i]; ++s) {
+        const Vec3 offset = rotation * m_spheres.localPosition[s];
+        m_spheres.geometry[s].position = x + offset;
+        m_spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
+    }
+}
+
+void Simulation::updateMemberSpheres() {
+    // Only bodies with candidate contacts need their members every step; the others are
+    // placed when the contact list is rebuilt or when someone reads the spheres.
+    const std::int64_t n = std::int64_t(m_activeBodies.size());
+#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
+    for (std::int64_t k = 0; k < n; ++k) placeMembers(m_activeBodies[k]);
+    m_spheresStale = m_activeBodies.size() < m_bodies.size();
+}
+
+void Simulation::placeAllMembers() {
+    const std::int64_t n = std::int64_t(m_bodies.size());
+#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
+    for (std::int64_t i = 0; i < n; ++i) placeMembers(i);
+    m_spheresStale = false;
+}
+
+const SphereStore& Simulation::spheres() {
+    if (m_spheresStale) placeAllMembers();
+    return m_spheres;
 }
 
 } // namespace abrade

@@ -41,8 +41,12 @@ BodyId Simulation::addBody(const BodyDescription& d) {
     // L = R I Rᵀ ω in the world frame.
     const Vec3 bodyOmega = q.conjugate() * d.angularVelocity;
     b.angularMomentum.push_back(q * Vec3(d.principalInertia.cwiseProduct(bodyOmega)));
+    if (!(d.mass > 0) || !(d.principalInertia.minCoeff() > 0))
+        throw std::invalid_argument("a body needs a positive mass and principal inertia");
     b.mass.push_back(d.mass);
+    b.inverseMass.push_back(1 / d.mass);
     b.principalInertia.push_back(d.principalInertia);
+    b.inverseInertia.push_back(d.principalInertia.cwiseInverse());
     const bool lone = d.members.size() == 1 && d.members[0].centre.norm() == 0;
     b.isLoneSphere.push_back(lone ? 1 : 0);
     b.contactForce.push_back(Vec3::Zero());
@@ -63,8 +67,6 @@ BodyId Simulation::addBody(const BodyDescription& d) {
         m_spheres.body.push_back(id);
         m_spheres.material.push_back(d.material);
         m_spheres.localPosition.push_back(m.centre);
-        m_spheres.force.push_back(Vec3::Zero());
-        m_spheres.torque.push_back(Vec3::Zero());
     }
     b.memberReach.push_back(reach);
     b.boundingRadius.push_back(bound);
@@ -121,7 +123,6 @@ void Simulation::prepare() {
         for (const SphereGeometry& g : m_spheres.geometry) rmin = std::min(rmin, g.radius);
         m_settings.skin = std::isfinite(rmin) ? 0.1 * rmin : 1e-3;
     }
-    updateMemberSpheres();
     buildContacts();
     if (m_dt == 0 || !m_settings.fixedTimeStep) updateTimeStep();
     m_prepared = true;

@@ -70,7 +70,8 @@ public:
     SimulationStats stats() const;
 
     const BodyStore& bodies() const { return m_bodies; }
-    const SphereStore& spheres() const { return m_spheres; }
+    /// The member spheres, all placed at the current body positions.
+    const SphereStore& spheres();
     const std::vector<PlaneWall>& planes() const { return m_planes; }
     const std::vector<Material>& materials() const { return m_materials; }
     const ContactSet& sphereContacts() const { return m_sphereContacts; }
@@ -87,6 +88,8 @@ private:
     void updateMemberSpheres();
     void rebuildContactsIfNeeded();
 
+    void placeMembers(std::int64_t body);
+    void placeAllMembers();
     void prepare();
     void buildContacts();
     Real maxDisplacementSinceBuild() const;
@@ -108,6 +111,8 @@ private:
     std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
     /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
     std::vector<std::int32_t> m_wallStart;
+    std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (members kept placed)
+    bool m_spheresStale = false;        ///< members of inactive bodies lag their bodies
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;

@@ -29,8 +29,6 @@ struct SphereStore {
     std::vector<BodyId> body;             ///< owning body
     std::vector<MaterialId> material;
     std::vector<Vec3> localPosition; ///< centre in the body frame, m
-    std::vector<Vec3> force;         ///< sum of this sphere's contact forces, N
-    std::vector<Vec3> torque;        ///< about the sphere centre, N m
 
     /// Number of spheres.
     std::size_t size() const { return body.size(); }
