@@ -1,6 +1,7 @@
 /// Contact-list build: Verlet-skin test, body-level grid, member-level filtering, history
 /// carried by sorted keys, and the per-sphere CSR index used by the force reduction.
 
+#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <omp.h>
@@ -28,18 +29,15 @@ void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
 Real Simulation::maxDisplacementSinceBuild() const {
     const BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
-    Real largest = 0;
     // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
     // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
-#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) {
+    return parallelMax(m_settings.threads, n, [&](std::int64_t i) {
         Real d = (b.position[i] - b.positionAtBuild[i]).norm();
         if (!b.isLoneSphere[i])
             d += 2 * b.memberReach[i] *
                  (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
-        largest = std::max(largest, d);
-    }
-    return largest;
+        return d;
+    });
 }
 
 void Simulation::rebuildContactsIfNeeded() {

@@ -2,6 +2,7 @@
 /// into per-partition buffers, then the deterministic reduction onto spheres, bodies and
 /// walls (see contact/ForcePartitions.hpp).
 
+#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <cmath>
@@ -42,9 +43,8 @@ void Simulation::computeContactForces() {
     ContactOutput* output = m_sphereContacts.output.data();
     const std::int32_t partitions = m_partitions.count();
 
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int32_t p = 0; p < partitions; ++p) {
-        Accumulator* buffer = m_partitions.clearedBuffer(p);
+    parallelFor(m_settings.threads, partitions, [&](std::int64_t p) {
+        Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
         for (std::int64_t k = m_partitions.firstPair(p); k < m_partitions.endPair(p); ++k) {
             const std::int32_t a = keyFirst(keys[k]), b = keySecond(keys[k]);
             const SphereGeometry& ga = geometry[a];
@@ -79,7 +79,7 @@ void Simulation::computeContactForces() {
             accB.force += f;
             accB.torque -= armB * nf;
         }
-    }
+    });
 
     // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
     const std::int64_t wallPairs = std::int64_t(m_wallContacts.size());
@@ -88,8 +88,7 @@ void Simulation::computeContactForces() {
     ShearHistory* wallHistory = m_wallContacts.history.data();
     ContactOutput* wallOutput = m_wallContacts.output.data();
     Accumulator* wallLoads = m_wallLoads.data();
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t k = 0; k < wallPairs; ++k) {
+    parallelFor(m_settings.threads, wallPairs, [&](std::int64_t k) {
         const std::int32_t s = keyFirst(wallKeys[k]);
         const PlaneWall& w = planes[keySecond(wallKeys[k])];
         const SphereGeometry& g = geometry[s];
@@ -97,7 +96,7 @@ void Simulation::computeContactForces() {
         if (overlap <= 0) {
             separate(wallHistory[k], wallOutput[k]);
             wallLoads[k] = Accumulator{};
-            continue;
+            return;
         }
         const Real arm = g.radius - 0.5 * overlap;
         // The sphere's material point at p = x − arm·n moves at v − arm ω × n.
@@ -108,14 +107,13 @@ void Simulation::computeContactForces() {
                                 pairParams(w.material, material[s]), dt, wallHistory[k],
                                 wallOutput[k]);
         wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
-    }
+    });
 }
 
 void Simulation::reduceForces() {
     const std::int64_t nBodies = std::int64_t(m_bodies.size());
     const Accumulator* wallLoads = m_wallLoads.data();
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t b = 0; b < nBodies; ++b) {
+    parallelFor(m_settings.threads, nBodies, [&](std::int64_t b) {
         const SphereId first = m_bodies.firstSphere[b];
         const Vec3& centre = m_bodies.position[b];
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
@@ -133,7 +131,7 @@ void Simulation::reduceForces() {
         }
         m_bodies.contactForce[b] = force;
         m_bodies.contactTorque[b] = torque;
-    }
+    });
 
     // Walls: few of them, summed serially in key order.
     for (PlaneWall& w : m_planes) w.force.setZero();

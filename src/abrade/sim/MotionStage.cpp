@@ -2,6 +2,7 @@
 /// then member spheres follow rigidly (x = X + q·r_local, v = V + ω × (x − X)).
 
 #include "abrade/integrate/FreeRotation.hpp"
+#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <cmath>
@@ -34,16 +35,15 @@ void Simulation::integrateBodies() {
     const Vec3 g = m_settings.gravity;
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallelFor(m_settings.threads, n, [&](std::int64_t i) {
         const bool lone = b.isLoneSphere[i];
         switch (b.motion[i]) {
         case Motion::Fixed:
-            continue;
+            return;
         case Motion::Prescribed:
             b.position[i] += b.velocity[i] * dt;
             if (!lone) b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
-            continue;
+            return;
         case Motion::Free:
             break;
         }
@@ -60,7 +60,7 @@ void Simulation::integrateBodies() {
             // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
             dampComponents(torque, b.angularVelocity[i], torque / inertia[0], alpha, dt);
             b.angularVelocity[i] += torque * (dt / inertia[0]);
-            continue;
+            return;
         }
         Quat& q = b.orientation[i];
         const Vec3 angularAcceleration = q * Vec3((q.conjugate() * torque).cwiseQuotient(inertia));
@@ -69,7 +69,7 @@ void Simulation::integrateBodies() {
         b.angularMomentum[i] += torque * dt;
         const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inertia, dt);
         b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseQuotient(inertia));
-    }
+    });
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
@@ -79,8 +79,7 @@ void Simulation::integrateBodies() {
 void Simulation::updateMemberSpheres() {
     const BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallelFor(m_settings.threads, n, [&](std::int64_t i) {
         const SphereId first = b.firstSphere[i];
         const Vec3& x = b.position[i];
         const Vec3& v = b.velocity[i];
@@ -88,7 +87,7 @@ void Simulation::updateMemberSpheres() {
         if (b.isLoneSphere[i]) {
             m_spheres.geometry[first].position = x;
             m_spheres.motion[first] = SphereMotion{v, w};
-            continue;
+            return;
         }
         const Mat3 rotation = b.orientation[i].toRotationMatrix();
         for (SphereId s = first; s < first + b.sphereCount[i]; ++s) {
@@ -96,7 +95,7 @@ void Simulation::updateMemberSpheres() {
             m_spheres.geometry[s].position = x + offset;
             m_spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
         }
-    }
+    });
 }
 
 } // namespace abrade

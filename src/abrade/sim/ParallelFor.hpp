@@ -1,0 +1,42 @@
+#pragma once
+/// The parallel loops of a step: OpenMP static loops, run as plain loops with one thread.
+/// libgomp (GCC 12) enters a team for every parallel region even with num_threads(1) or a
+/// false if() clause, and ends it with a futex system call: about 1–3 µs per region, which
+/// for a system of a few bodies is 40 times the cost of the step itself.
+
+#include "abrade/core/Types.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace abrade {
+
+/// Calls body(i) for every i in [0, n): in order on the calling thread when threads == 1,
+/// otherwise split into static chunks over `threads` OpenMP threads.
+template <class Body> void parallelFor(int threads, std::int64_t n, Body&& body) {
+    if (threads == 1) {
+        for (std::int64_t i = 0; i < n; ++i)
+            body(i);
+        return;
+    }
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i)
+        body(i);
+}
+
+/// The largest value(i) over i in [0, n) (0 when n == 0), like parallelFor. Max is exact,
+/// so the result does not depend on the number of threads.
+template <class Value> Real parallelMax(int threads, std::int64_t n, Value&& value) {
+    Real largest = 0;
+    if (threads == 1) {
+        for (std::int64_t i = 0; i < n; ++i)
+            largest = std::max(largest, value(i));
+        return largest;
+    }
+#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i)
+        largest = std::max(largest, value(i));
+    return largest;
+}
+
+} // namespace abrade
