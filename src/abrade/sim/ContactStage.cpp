@@ -2,6 +2,7 @@
 /// into per-partition buffers, then the deterministic reduction onto spheres, bodies and
 /// walls (see contact/ForcePartitions.hpp).
 
+#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <cmath>
@@ -47,9 +48,8 @@ void Simulation::computeContactForces() {
     const std::int32_t nMaterials = std::int32_t(m_materials.size());
     const std::int32_t partitions = m_partitions.count();
 
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int32_t p = 0; p < partitions; ++p) {
-        Accumulator* buffer = m_partitions.clearedBuffer(p);
+    parallelFor(m_settings.threads, partitions, [&](std::int64_t p) {
+        Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
         const std::int64_t end = m_partitions.endPair(p);
         // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
         // vectorises), then the forces of the touching pairs are scattered in order.
@@ -113,7 +113,7 @@ void Simulation::computeContactForces() {
                 accB.torque -= armsB[i] * nf;
             }
         }
-    }
+    });
 
     // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
     const std::int64_t wallPairs = std::int64_t(m_wallContacts.size());
@@ -122,8 +122,7 @@ void Simulation::computeContactForces() {
     ShearHistory* wallHistory = m_wallContacts.history.data();
     ContactOutput* wallOutput = m_wallContacts.output.data();
     Accumulator* wallLoads = m_wallLoads.data();
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t k = 0; k < wallPairs; ++k) {
+    parallelFor(m_settings.threads, wallPairs, [&](std::int64_t k) {
         const std::int32_t s = keyFirst(wallKeys[k]);
         const PlaneWall& w = planes[keySecond(wallKeys[k])];
         const SphereGeometry& g = geometry[s];
@@ -131,7 +130,7 @@ void Simulation::computeContactForces() {
         if (overlap <= 0) {
             separate(wallHistory[k], wallOutput[k]);
             wallLoads[k] = Accumulator{};
-            continue;
+            return;
         }
         const Real arm = g.radius - 0.5 * overlap;
         // The sphere's material point at p = x − arm·n moves at v − arm ω × n.
@@ -142,15 +141,14 @@ void Simulation::computeContactForces() {
                                 pairParams(w.material, material[s]), dt, wallHistory[k],
                                 wallOutput[k]);
         wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
-    }
+    });
 }
 
 void Simulation::reduceForces() {
     // Bodies without candidate contacts had their loads zeroed at the last build.
     const std::int64_t nActive = std::int64_t(m_activeBodies.size());
     const Accumulator* wallLoads = m_wallLoads.data();
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t k = 0; k < nActive; ++k) {
+    parallelFor(m_settings.threads, nActive, [&](std::int64_t k) {
         const BodyId b = m_activeBodies[k];
         const SphereId first = m_bodies.firstSphere[b];
         const Vec3& centre = m_bodies.position[b];
@@ -167,7 +165,7 @@ void Simulation::reduceForces() {
         }
         m_bodies.contactForce[b] = force;
         m_bodies.contactTorque[b] = torque;
-    }
+    });
 
     // Walls: few of them, summed serially in key order.
     for (PlaneWall& w : m_planes) w.force.setZero();

@@ -2,6 +2,7 @@
 /// then member spheres follow rigidly (x = X + q·r_local, v = V + ω × (x − X)).
 
 #include "abrade/integrate/FreeRotation.hpp"
+#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <cmath>
@@ -35,16 +36,15 @@ void Simulation::integrateBodies() {
     const Vec3 g = m_settings.gravity;
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) {
+    parallelFor(m_settings.threads, n, [&](std::int64_t i) {
         const bool lone = b.isLoneSphere[i];
         switch (b.motion[i]) {
         case Motion::Fixed:
-            continue;
+            return;
         case Motion::Prescribed:
             b.position[i] += b.velocity[i] * dt;
             if (!lone) b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
-            continue;
+            return;
         case Motion::Free:
             break;
         }
@@ -61,7 +61,7 @@ void Simulation::integrateBodies() {
             const Real invInertia = b.inverseInertia[i][0];
             dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
             b.angularVelocity[i] += torque * (dt * invInertia);
-            continue;
+            return;
         }
         Quat& q = b.orientation[i];
         const Vec3& inverseInertia = b.inverseInertia[i];
@@ -75,7 +75,7 @@ void Simulation::integrateBodies() {
         // ...then drift the free rotor.
         const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
         b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
-    }
+    });
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
@@ -105,15 +105,13 @@ void Simulation::updateMemberSpheres() {
     // Only bodies with candidate contacts need their members every step; the others are
     // placed when the contact list is rebuilt or when someone reads the spheres.
     const std::int64_t n = std::int64_t(m_activeBodies.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t k = 0; k < n; ++k) placeMembers(m_activeBodies[k]);
+    parallelFor(m_settings.threads, n, [&](std::int64_t k) { placeMembers(m_activeBodies[k]); });
     m_spheresStale = m_activeBodies.size() < m_bodies.size();
 }
 
 void Simulation::placeAllMembers() {
     const std::int64_t n = std::int64_t(m_bodies.size());
-#pragma omp parallel for schedule(static) num_threads(m_settings.threads)
-    for (std::int64_t i = 0; i < n; ++i) placeMembers(i);
+    parallelFor(m_settings.threads, n, [&](std::int64_t i) { placeMembers(i); });
     m_spheresStale = false;
 }
 
