@@ -1,0 +1,91 @@
+#include "abrade/contact/ClosestPointOnTriangle.hpp"
+
+#include "abrade/shape/TriangleMesh.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace abrade {
+
+namespace {
+
+// Below this sine of its largest angle a triangle's computed normal has a relative error of
+// ~1e-16 / 1e-8 = 1e-8, while its height (|n| over the longest edge) is at most 1e-8 of its
+// shortest edge: the three edges alone then locate the closest point as well as the face.
+constexpr Real kSliverSine = 1e-8;
+
+struct SegmentPoint {
+    Vec3 point;
+    Real t;     // position along the segment, 0 at its start and 1 at its end
+    Real dist2; // squared distance to the query point
+};
+
+SegmentPoint closestOnSegment(const Vec3& p, const Vec3& start, const Vec3& end) {
+    const Vec3 edge = end - start;
+    const Real len2 = edge.squaredNorm();
+    const Real t = len2 > 0 ? std::clamp((p - start).dot(edge) / len2, Real(0), Real(1)) : 0;
+    // A clamped point is the corner itself, so that vertex regions return it exactly.
+    const Vec3 point = t <= 0 ? start : (t >= 1 ? end : Vec3(start + t * edge));
+    return {point, t, (p - point).squaredNorm()};
+}
+
+} // namespace
+
+TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                            const Vec3& c) {
+    const std::array<const Vec3*, 3> corner{&a, &b, &c};
+    const Vec3 n = triangleCross(a, b, c);
+    const Real nn = n.squaredNorm();
+    const Real lab = (b - a).squaredNorm();
+    const Real lbc = (c - b).squaredNorm();
+    const Real lca = (a - c).squaredNorm();
+    const Real longest = std::max({lab, lbc, lca});
+    // Product of the two shortest squared edges: nn / that is sin² of the largest angle.
+    const Real shortPair = longest > 0 ? lab * lbc * lca / longest : 0;
+
+    if (nn > kSliverSine * kSliverSine * shortPair) {
+        // Weight of each corner = signed area of the sub-triangle (p, next, next-but-one)
+        // along n, over the full area along n; p need not lie in the plane, because the
+        // out-of-plane part of p contributes nothing along n. Each weight is measured from
+        // its own edge so that none is a difference of the other two.
+        const Real wa = n.dot((c - b).cross(p - b));
+        const Real wb = n.dot((a - c).cross(p - c));
+        const Real wc = n.dot((b - a).cross(p - a));
+        if (wa >= 0 && wb >= 0 && wc >= 0) {
+            const Real sum = wa + wb + wc;
+            return {p - (n.dot(p - a) / nn) * n, Vec3(wa, wb, wc) / sum, TriangleRegion::Face};
+        }
+    }
+
+    // The projection is outside the face (or the face is a sliver): by convexity the closest
+    // point lies on the boundary. Taking the nearest of all three segments, rather than the
+    // one the signs point to, keeps the answer right when the signs are spoilt by roundoff.
+    SegmentPoint best = closestOnSegment(p, a, b);
+    int bestEdge = 0;
+    for (int k = 1; k < 3; ++k) {
+        const SegmentPoint s = closestOnSegment(p, *corner[k], *corner[(k + 1) % 3]);
+        if (s.dist2 < best.dist2) {
+            best = s;
+            bestEdge = k;
+        }
+    }
+    const int next = (bestEdge + 1) % 3;
+    TriangleClosestPoint result{best.point, Vec3::Zero(), TriangleRegion::Face};
+    if (best.t <= 0) {
+        result.barycentric[bestEdge] = 1;
+        result.region =
+            static_cast<TriangleRegion>(static_cast<int>(TriangleRegion::Vertex0) + bestEdge);
+    } else if (best.t >= 1) {
+        result.barycentric[next] = 1;
+        result.region =
+            static_cast<TriangleRegion>(static_cast<int>(TriangleRegion::Vertex0) + next);
+    } else {
+        result.barycentric[bestEdge] = 1 - best.t;
+        result.barycentric[next] = best.t;
+        result.region =
+            static_cast<TriangleRegion>(static_cast<int>(TriangleRegion::Edge0) + bestEdge);
+    }
+    return result;
+}
+
+} // namespace abrade

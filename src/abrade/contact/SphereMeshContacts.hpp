@@ -1,0 +1,64 @@
+#pragma once
+/// Narrow phase between a sphere and a triangle mesh: pure geometry, no forces.
+/// The rule (one contact per local minimum of the distance) is explained in
+/// docs/sphere-mesh-contact.md.
+
+#include "abrade/core/Types.hpp"
+#include "abrade/shape/TriangleMesh.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace abrade {
+
+/// The kind of mesh feature a contact point lies on.
+enum class MeshFeature : std::uint8_t { Face, Edge, Vertex };
+
+/// Tolerance of the local-minimum tests, dimensionless: the largest cosine between the
+/// contact direction and an in-plane direction into a neighbouring face (or along an edge)
+/// that still counts as "not pointing there". Roundoff in that cosine is ~1e-16 times the
+/// coordinate magnitude over the sphere–surface distance (1e-13 for a 0.3 m membrane and
+/// a 0.3 mm gap); 1e-9 is far above it and far below any angle that matters mechanically.
+/// docs/sphere-mesh-contact.md gives the argument.
+inline constexpr Real kMeshAngleTolerance = 1e-9;
+
+/// Two accepted contacts of one sphere whose points are closer than this times
+/// kMeshAngleTolerance times the radius are one contact seen from two features. A point
+/// accepted within the tolerance lies at most sqrt(2) kMeshAngleTolerance times the distance
+/// from the true local minimum, so 4 covers any pair with a margin.
+inline constexpr Real kMeshMergeFactor = 4;
+
+/// One contact between a sphere and a triangle mesh.
+struct MeshContact {
+    /// Unit normal from the mesh surface point towards the sphere centre.
+    Vec3 normal;
+    /// Overlap = radius − distance from the centre to `point`, m; always > 0.
+    Real overlap;
+    /// Closest point on the mesh surface, m.
+    Vec3 point;
+    /// A triangle that owns `point`.
+    std::int32_t triangle;
+    /// Barycentric coordinates of `point` in `triangle` (weights of its corners 0, 1, 2),
+    /// for interpolating vertex velocities.
+    Vec3 barycentric;
+    /// The feature `point` lies on.
+    MeshFeature feature;
+    /// Triangle id (Face), MeshTopology edge id (Edge) or vertex id (Vertex).
+    std::int32_t featureIndex;
+};
+
+/// Appends to `out` the contacts of one sphere (centre m, radius m) with one mesh, looking only
+/// at `candidateTriangles`, which must include every triangle closer to the centre than
+/// `radius` (a superset is fine, repeats too). `topology` must have been built from `mesh`'s
+/// triangles. The mesh is two-sided: a normal points to whichever side the centre is on.
+/// A closest point is kept if it is a local minimum of the distance over the surface (faces
+/// always; an edge or vertex only if the sphere does not lie over a neighbouring face or along
+/// an edge), then duplicates of one minimum are merged, keeping a face before an edge before a
+/// vertex. Contacts are appended in that order of preference, then by decreasing overlap; the
+/// result does not depend on the order of the candidates. Allocates nothing beyond `out`.
+void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, const Vec3& centre,
+                        Real radius, std::span<const std::int32_t> candidateTriangles,
+                        std::vector<MeshContact>& out);
+
+} // namespace abrade
