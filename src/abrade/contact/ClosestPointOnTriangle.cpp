@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 namespace abrade {
 
@@ -20,7 +21,7 @@ struct SegmentPoint {
     Real dist2; // squared distance to the query point
 };
 
-SegmentPoint closestOnSegment(const Vec3& p, const Vec3& start, const Vec3& end) {
+inline SegmentPoint closestOnSegment(const Vec3& p, const Vec3& start, const Vec3& end) {
     const Vec3 edge = end - start;
     const Real len2 = edge.squaredNorm();
     const Real t = len2 > 0 ? std::clamp((p - start).dot(edge) / len2, Real(0), Real(1)) : 0;
@@ -43,26 +44,41 @@ TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const 
     // Product of the two shortest squared edges: nn / that is sin² of the largest angle.
     const Real shortPair = longest > 0 ? lab * lbc * lca / longest : 0;
 
+    // Which edges (k joins corners k and k + 1) may hold the closest point: all three
+    // unless the face test narrows them down.
+    std::array<bool, 3> candidate{true, true, true};
     if (nn > kSliverSine * kSliverSine * shortPair) {
         // Weight of each corner = signed area of the sub-triangle (p, next, next-but-one)
         // along n, over the full area along n; p need not lie in the plane, because the
         // out-of-plane part of p contributes nothing along n. Each weight is measured from
         // its own edge so that none is a difference of the other two.
-        const Real wa = n.dot((c - b).cross(p - b));
-        const Real wb = n.dot((a - c).cross(p - c));
-        const Real wc = n.dot((b - a).cross(p - a));
-        if (wa >= 0 && wb >= 0 && wc >= 0) {
-            const Real sum = wa + wb + wc;
-            return {p - (n.dot(p - a) / nn) * n, Vec3(wa, wb, wc) / sum, TriangleRegion::Face};
+        const std::array<Real, 3> w{n.dot((c - b).cross(p - b)), n.dot((a - c).cross(p - c)),
+                                    n.dot((b - a).cross(p - a))};
+        const int negative = (w[0] < 0) + (w[1] < 0) + (w[2] < 0);
+        if (negative == 0) {
+            const Real sum = w[0] + w[1] + w[2];
+            return {p - (n.dot(p - a) / nn) * n, Vec3(w[0], w[1], w[2]) / sum,
+                    TriangleRegion::Face};
+        }
+        // The projection is outside, and by convexity the closest point is on the boundary.
+        // Beyond one edge only (one negative weight, of the opposite corner), it is on that
+        // edge's segment; beyond a corner's two edges (two negative), on one of the two
+        // segments that meet there. Where roundoff flips a sign, the projection is within
+        // roundoff of the dividing line, and so is the answer.
+        if (negative == 1) {
+            const int j = w[0] < 0 ? 0 : (w[1] < 0 ? 1 : 2);
+            candidate = {false, false, false};
+            candidate[static_cast<std::size_t>((j + 1) % 3)] = true;
+        } else if (negative == 2) {
+            const int j = w[0] >= 0 ? 0 : (w[1] >= 0 ? 1 : 2);
+            candidate[static_cast<std::size_t>((j + 1) % 3)] = false;
         }
     }
 
-    // The projection is outside the face (or the face is a sliver): by convexity the closest
-    // point lies on the boundary. Taking the nearest of all three segments, rather than the
-    // one the signs point to, keeps the answer right when the signs are spoilt by roundoff.
-    SegmentPoint best = closestOnSegment(p, a, b);
+    SegmentPoint best{Vec3::Zero(), 0, std::numeric_limits<Real>::infinity()};
     int bestEdge = 0;
-    for (int k = 1; k < 3; ++k) {
+    for (int k = 0; k < 3; ++k) {
+        if (!candidate[static_cast<std::size_t>(k)]) continue;
         const SegmentPoint s = closestOnSegment(p, *corner[k], *corner[(k + 1) % 3]);
         if (s.dist2 < best.dist2) {
             best = s;

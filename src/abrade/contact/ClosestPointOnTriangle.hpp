@@ -41,10 +41,10 @@ struct TriangleClosestPoint {
 
 /// Closest point of the triangle (a, b, c) to p. The face is tested first, with barycentric
 /// coordinates from sub-triangle areas measured along the triangle normal; when the projection
-/// of p falls outside, the nearest of the three edge segments is taken, each clamped to its
-/// ends. A sliver whose largest angle has a sine below 1e-8 (so that its normal would be
-/// inaccurate) is treated as its three edges only, which costs at most 1e-8 of its shortest
-/// edge in distance. See docs/sphere-mesh-contact.md.
+/// of p falls outside, the nearest point of the one or two edge segments it lies beyond is
+/// taken, each segment clamped to its ends. A sliver whose largest angle has a sine below 1e-8 (so
+/// that its normal would be inaccurate) is treated as its three edges only, which costs at most
+/// 1e-8 of its shortest edge in distance. See docs/sphere-mesh-contact.md.
 TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
                                             const Vec3& c);
 

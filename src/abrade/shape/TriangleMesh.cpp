@@ -8,20 +8,6 @@
 
 namespace abrade {
 
-Vec3 triangleCross(const Vec3& a, const Vec3& b, const Vec3& c) {
-    const Vec3 ab = b - a;
-    const Vec3 bc = c - b;
-    const Vec3 ca = a - c;
-    const Real lab = ab.squaredNorm();
-    const Real lbc = bc.squaredNorm();
-    const Real lca = ca.squaredNorm();
-    // Every cyclic pair gives the same exact vector: ab × bc = bc × ca = ca × ab
-    // = (b − a) × (c − a). Leaving out the longest edge keeps the best-conditioned pair.
-    if (lab >= lbc && lab >= lca) return bc.cross(ca);
-    if (lbc >= lca) return ca.cross(ab);
-    return ab.cross(bc);
-}
-
 namespace {
 
 // One side of a triangle, before the sides of all triangles are grouped into edges.

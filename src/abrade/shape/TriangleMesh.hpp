@@ -24,8 +24,20 @@ struct TriangleMesh {
 /// (b − a) × (c − a) of the triangle (a, b, c), m²: the right-hand normal times twice the
 /// area. It is evaluated as the cross product of the two shortest edges, whose angle is the
 /// largest of the triangle (at least 60°), so a needle-shaped triangle keeps an accurate
-/// normal.
-Vec3 triangleCross(const Vec3& a, const Vec3& b, const Vec3& c);
+/// normal. Inline: the narrow phase calls it for every candidate triangle.
+inline Vec3 triangleCross(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a;
+    const Vec3 bc = c - b;
+    const Vec3 ca = a - c;
+    const Real lab = ab.squaredNorm();
+    const Real lbc = bc.squaredNorm();
+    const Real lca = ca.squaredNorm();
+    // Every cyclic pair gives the same exact vector: ab × bc = bc × ca = ca × ab
+    // = (b − a) × (c − a). Leaving out the longest edge keeps the best-conditioned pair.
+    if (lab >= lbc && lab >= lca) return bc.cross(ca);
+    if (lbc >= lca) return ca.cross(ab);
+    return ab.cross(bc);
+}
 
 /// Connectivity of a TriangleMesh: its unique edges, and which triangles and edges meet at
 /// each edge and vertex. It depends only on the triangles, not on vertex positions, so it is

@@ -1,6 +1,7 @@
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 
 #include "MeshFixtures.hpp"
+#include "abrade/shape/TriangleMesh.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,20 +18,25 @@ struct Triangle {
     Real longestEdge() const { return std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}); }
 };
 
-// Random triangles of three shapes: generic, needle (aspect 1e-4) and cap (largest angle
-// within 2e-4 of 180°), each placed and turned at random.
+// Thin shapes: width of a needle, and height of a cap, relative to its length 1.5.
+constexpr std::array<Real, 6> kThinness{1.0, 1e-4, 1e-4, 1e-8, 1e-7, 1e-10};
+
+// Random triangles of six shapes: generic; needles 1e-4 and 1e-8 wide; caps (largest angle
+// near 180°) 1e-4, 1e-7 and 1e-10 high, the last below the sliver threshold. Each is placed
+// and turned at random.
 Triangle randomTriangle(std::mt19937_64& rng, int shape) {
     std::uniform_real_distribution<Real> u(-1, 1);
     const Vec3 origin(u(rng), u(rng), u(rng));
     const Mat3 rot =
         Eigen::Quaternion<Real>(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    const Real thin = kThinness[static_cast<std::size_t>(shape)];
     std::array<Vec3, 3> local;
     if (shape == 0) {
         local = {Vec3(u(rng), u(rng), 0), Vec3(u(rng), u(rng), 0), Vec3(u(rng), u(rng), 0)};
-    } else if (shape == 1) {
-        local = {Vec3(0, 0, 0), Vec3(1.5, 0, 0), Vec3(1.5 + 1e-4 * u(rng), 1e-4, 0)};
+    } else if (shape == 1 || shape == 3) {
+        local = {Vec3(0, 0, 0), Vec3(1.5, 0, 0), Vec3(1.5 + thin * u(rng), thin, 0)};
     } else {
-        local = {Vec3(0, 0, 0), Vec3(1.5, 0, 0), Vec3(0.75 + 0.5 * u(rng), 1e-4, 0)};
+        local = {Vec3(0, 0, 0), Vec3(1.5, 0, 0), Vec3(0.75 + 0.5 * u(rng), thin, 0)};
     }
     return {origin + rot * local[0], origin + rot * local[1], origin + rot * local[2]};
 }
@@ -65,7 +71,7 @@ void expectRegionConsistent(const Vec3& p, const Triangle& tri, const TriangleCl
     const Vec3& v1 = tri.corner((k + 1) % 3);
     const Vec3& v2 = tri.corner((k + 2) % 3);
     if (cp.region == TriangleRegion::Face) {
-        const Vec3 n = (tri.b - tri.a).cross(tri.c - tri.a).normalized();
+        const Vec3 n = triangleCross(tri.a, tri.b, tri.c).normalized();
         EXPECT_LT(gap.cross(n).norm(), tol);
     } else if (isEdgeRegion(cp.region)) {
         EXPECT_EQ(w[(k + 2) % 3], 0.0);
@@ -91,12 +97,16 @@ TEST(ClosestPointOnTriangle, MatchesDenseSamplingForRandomPoints) {
     constexpr int kSamples = 300;
     int regionCount[7] = {};
     Real worstExcess = 0;
-    for (int trial = 0; trial < 60; ++trial) {
-        const Triangle tri = randomTriangle(rng, trial % 3);
+    for (int trial = 0; trial < 120; ++trial) {
+        const int shape = trial % 6;
+        const Triangle tri = randomTriangle(rng, shape);
         const Real size = tri.longestEdge();
+        // Roundoff, plus for the sliver (answered from its edges) its height, the documented
+        // bound of that approximation.
+        const Real slack = shape == 5 ? 2 * kThinness[5] * size : 0;
         const Vec3 centroid = (tri.a + tri.b + tri.c) / 3;
         const Real samplingError = size / kSamples;
-        for (int q = 0; q < 30; ++q) {
+        for (int q = 0; q < 20; ++q) {
             const Vec3 p = centroid + 1.5 * size * Vec3(u(rng), u(rng), u(rng));
             const TriangleClosestPoint cp = closestPointOnTriangle(p, tri.a, tri.b, tri.c);
             const Real dist = (p - cp.point).norm();
@@ -106,7 +116,7 @@ TEST(ClosestPointOnTriangle, MatchesDenseSamplingForRandomPoints) {
             EXPECT_GE(sampled, dist - 1e-14 * size);
             EXPECT_LE(sampled, dist + samplingError);
             worstExcess = std::max(worstExcess, (sampled - dist) / samplingError);
-            expectRegionConsistent(p, tri, cp, 1e-12 * size * (1 + dist / size));
+            expectRegionConsistent(p, tri, cp, 1e-12 * size * (1 + dist / size) + slack);
             ++regionCount[static_cast<int>(cp.region)];
         }
     }
