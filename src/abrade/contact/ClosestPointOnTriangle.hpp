@@ -44,7 +44,11 @@ struct TriangleClosestPoint {
 /// of p falls outside, the nearest point of the one or two edge segments it lies beyond is
 /// taken, each segment clamped to its ends. A sliver whose largest angle has a sine below 1e-8 (so
 /// that its normal would be inaccurate) is treated as its three edges only, which costs at most
-/// 1e-8 of its shortest edge in distance. See docs/sphere-mesh-contact.md.
+/// 1e-8 of its shortest edge in distance. Accuracy otherwise: the edge vectors carry a roundoff
+/// of ε X (ε = 2.2e-16, X = |p| + size), so the normal of a triangle whose smallest height is h
+/// tilts by ε X / h, and a face point, its distance and its barycentric coordinates (times the
+/// size) are good to ε X size / h: roundoff for a well-shaped triangle, 2e-8 X for
+/// h = 1e-8 size. Edge and vertex results are good to ε X. See docs/sphere-mesh-contact.md.
 TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
                                             const Vec3& c);
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <limits>
 #include <random>
 
 namespace abrade {
@@ -17,6 +18,9 @@ struct Triangle {
     const Vec3& corner(int k) const { return k == 0 ? a : (k == 1 ? b : c); }
     Real longestEdge() const { return std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}); }
 };
+
+// Eight machine epsilons: a roundoff allowance.
+constexpr Real kEps8 = 8 * std::numeric_limits<Real>::epsilon();
 
 // Thin shapes: width of a needle, and height of a cap, relative to its length 1.5.
 constexpr std::array<Real, 6> kThinness{1.0, 1e-4, 1e-4, 1e-8, 1e-7, 1e-10};
@@ -58,13 +62,16 @@ Real sampledDistance(const Vec3& p, const Triangle& tri, int n) {
 // Checks that the region agrees with the barycentric coordinates and with the Voronoi
 // conditions of that region (p − point perpendicular to the feature, and outside the
 // neighbouring regions), within a roundoff tolerance `tol` on dot products of lengths.
+// The coordinates must rebuild the point within `rebuildTol`. For a sliver (answered from its
+// edges) the "outside the face" condition holds only within its height, and its inward
+// direction is not even well defined, so it is not checked.
 void expectRegionConsistent(const Vec3& p, const Triangle& tri, const TriangleClosestPoint& cp,
-                            Real tol) {
+                            Real tol, Real rebuildTol, bool sliver) {
     const Vec3& w = cp.barycentric;
     EXPECT_GE(w.minCoeff(), 0.0);
     EXPECT_NEAR(w.sum(), 1.0, 1e-14);
     const Vec3 rebuilt = w[0] * tri.a + w[1] * tri.b + w[2] * tri.c;
-    EXPECT_LT((rebuilt - cp.point).norm(), tol);
+    EXPECT_LT((rebuilt - cp.point).norm(), rebuildTol);
     const Vec3 gap = p - cp.point;
     const int k = regionIndex(cp.region);
     const Vec3& v0 = tri.corner(k);
@@ -82,7 +89,9 @@ void expectRegionConsistent(const Vec3& p, const Triangle& tri, const TriangleCl
         // Not over the face: no component towards the opposite corner, away from the edge.
         const Vec3 across = v2 - v0;
         const Vec3 inward = (across - across.dot(edge) * edge).normalized();
-        EXPECT_LT(gap.dot(inward), tol);
+        if (!sliver) {
+            EXPECT_LT(gap.dot(inward), tol);
+        }
     } else {
         EXPECT_EQ(w[k], 1.0);
         EXPECT_EQ(cp.point, v0);
@@ -101,22 +110,38 @@ TEST(ClosestPointOnTriangle, MatchesDenseSamplingForRandomPoints) {
         const int shape = trial % 6;
         const Triangle tri = randomTriangle(rng, shape);
         const Real size = tri.longestEdge();
-        // Roundoff, plus for the sliver (answered from its edges) its height, the documented
-        // bound of that approximation.
-        const Real slack = shape == 5 ? 2 * kThinness[5] * size : 0;
+        // The sliver is answered from its edges: its distance may exceed the exact one by its
+        // height, the documented bound of that approximation.
+        const bool sliver = shape == 5;
+        const Real slack = sliver ? 2 * kThinness[5] * size : 0;
+        // Face results are conditioned by the smallest height h of the triangle: a roundoff
+        // of ε (|p| + size) in the edge vectors tilts the normal by ε (|p| + size) / h, and
+        // moves the distance and the point rebuilt from the barycentric coordinates by up to
+        // ε (|p| + size) size / h (the documented accuracy).
+        const Real minHeight = triangleCross(tri.a, tri.b, tri.c).norm() / size;
         const Vec3 centroid = (tri.a + tri.b + tri.c) / 3;
         const Real samplingError = size / kSamples;
+        const Vec3 normal = triangleCross(tri.a, tri.b, tri.c).normalized();
         for (int q = 0; q < 20; ++q) {
-            const Vec3 p = centroid + 1.5 * size * Vec3(u(rng), u(rng), u(rng));
+            // Half the points anywhere around the triangle, half right over its face (which
+            // a thin triangle would otherwise almost never see).
+            Vec3 p = centroid + 1.5 * size * Vec3(u(rng), u(rng), u(rng));
+            if (q % 2 == 1) {
+                const Real wa = 0.5 * (1 + u(rng)), wb = 0.5 * (1 + u(rng)) * (1 - wa);
+                p = wa * tri.a + wb * tri.b + (1 - wa - wb) * tri.c + size * u(rng) * normal;
+            }
             const TriangleClosestPoint cp = closestPointOnTriangle(p, tri.a, tri.b, tri.c);
             const Real dist = (p - cp.point).norm();
             const Real sampled = sampledDistance(p, tri, kSamples);
-            // No sample is closer than the closest point; the nearest sample is at most the
-            // sampling error farther.
-            EXPECT_GE(sampled, dist - 1e-14 * size);
+            // No sample is closer than the closest point, up to the documented accuracy; the
+            // nearest sample is at most the sampling error farther.
+            const Real scale = p.norm() + size;
+            const Real conditioning = kEps8 * scale * size / minHeight;
+            EXPECT_GE(sampled, dist - conditioning - slack) << "shape " << shape;
             EXPECT_LE(sampled, dist + samplingError);
             worstExcess = std::max(worstExcess, (sampled - dist) / samplingError);
-            expectRegionConsistent(p, tri, cp, 1e-12 * size * (1 + dist / size) + slack);
+            const Real rebuildTol = 1e-12 * size + conditioning;
+            expectRegionConsistent(p, tri, cp, 1e-12 * (size + dist), rebuildTol, sliver);
             ++regionCount[static_cast<int>(cp.region)];
         }
     }
