@@ -32,7 +32,7 @@ const std::array<std::int32_t, 3>& cornersOf(const TriangleMesh& mesh, std::int3
 
 // An edge point is a local minimum unless the direction d to the centre leans over one of the
 // adjacent faces, i.e. has a positive component along the face's inward edge perpendicular
-// (the brief's d·m ≥ −eps with m the outward perpendicular).
+// (equivalently d·m ≥ −eps for the outward perpendicular m; docs/sphere-mesh-contact.md).
 bool edgeIsLocalMinimum(const TriangleMesh& mesh, const MeshTopology& topology, std::int32_t e,
                         const Vec3& d) {
     const auto [v0, v1] = topology.edgeVertices(e);
@@ -54,7 +54,7 @@ bool edgeIsLocalMinimum(const TriangleMesh& mesh, const MeshTopology& topology, 
 // (moving along that edge brings the surface closer), or d lies over one of its faces, i.e.
 // inside the corner wedge of that face by more than the tolerance on both sides. For exact
 // arithmetic the edge test implies the face test; the face test bounds how far from the true
-// minimum a vertex accepted within the tolerance can be when a corner angle is obtuse.
+// minimum a vertex accepted within the tolerance can be when a corner is nearly straight.
 bool vertexIsLocalMinimum(const TriangleMesh& mesh, const MeshTopology& topology, std::int32_t v,
                           const Vec3& d) {
     const Vec3& p = vertexOf(mesh, v);
