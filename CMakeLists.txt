@@ -21,7 +21,24 @@ find_package(ZLIB REQUIRED)
 
 # Warnings everywhere; -ffp-contract=off keeps results independent of where the
 # compiler chooses to fuse multiply-adds, so a change of flags does not change physics.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+# No errno from math functions and no FP traps: neither is used, and both stop the
+# compiler from vectorising the contact loop (docs/performance.md).
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
+
+# Vector instructions: x86-64-v3 (AVX2) when this machine runs it, else the default.
+set(ABRADE_ARCH "x86-64-v3" CACHE STRING "-march level for the build (empty: compiler default)")
+if(ABRADE_ARCH)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=${ABRADE_ARCH}")
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }"
+                        ABRADE_HOST_RUNS_ARCH)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(ABRADE_HOST_RUNS_ARCH)
+    add_compile_options(-march=${ABRADE_ARCH})
+  else()
+    message(STATUS "abrade: this machine cannot run -march=${ABRADE_ARCH}; using the default")
+  endif()
+endif()
 
 file(GLOB_RECURSE ABRADE_SOURCES CONFIGURE_DEPENDS src/abrade/*.cpp)
 add_library(abrade_lib ${ABRADE_SOURCES})

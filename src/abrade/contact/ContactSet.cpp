@@ -10,6 +10,12 @@ void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys) {
         if (old < keys.size() && keys[old] == sortedKeys[i]) carried[i] = history[old];
     }
     keys = std::move(sortedKeys);
+    first.resize(keys.size());
+    second.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        first[i] = keyFirst(keys[i]);
+        second[i] = keySecond(keys[i]);
+    }
     history = std::move(carried);
     output.assign(keys.size(), ContactOutput{});
 }

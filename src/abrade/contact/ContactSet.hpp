@@ -17,6 +17,7 @@ struct ContactOutput {
     Real sliding = 0;     ///< S of this step, m
     Real overlap = 0;     ///< δ, m (0 when not touching)
 };
+static_assert(sizeof(ContactOutput) == 3 * sizeof(Real), "outputs are written as 3 plain numbers");
 
 /// Key of a pair: first id in the high word, second in the low word; sorting by key
 /// gives a deterministic order independent of how the pairs were found.
@@ -29,6 +30,8 @@ inline std::int32_t keySecond(std::uint64_t key) { return std::int32_t(key & 0xf
 /// Candidate pairs, their history and outputs, all indexed alike.
 struct ContactSet {
     std::vector<std::uint64_t> keys; ///< sorted ascending
+    std::vector<std::int32_t> first;  ///< keyFirst of each key (plain indices for the kernels)
+    std::vector<std::int32_t> second; ///< keySecond of each key
     std::vector<ShearHistory> history;
     std::vector<ContactOutput> output;
 

@@ -34,6 +34,110 @@ inline void separate(ShearHistory& history, ContactOutput& out) {
     if (history.shearForce.squaredNorm() != 0) history.shearForce.setZero();
 }
 
+// The arrays the sphere–sphere law reads and writes, seen as plain numbers: per sphere
+// geometry (x y z r) and motion (v ω), per pair history (F_s ΣS ΣW) and output (F_n S δ).
+struct PairArrays {
+    const std::int32_t* first;
+    const std::int32_t* second;
+    const Real* geometry;
+    const Real* motion;
+    const MaterialId* material;
+    const PairParams* pairTable;
+    std::int32_t nMaterials;
+    Real* history;
+    Real* output;
+    Real dt;
+};
+
+// What a block of pairs hands to the scatter: force on B, n × F and the two arms.
+struct BlockLoads {
+    alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
+    alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
+    alignas(64) Real armA[kBlock], armB[kBlock];
+    alignas(64) Real touching[kBlock]; // 1 or 0
+};
+
+// The law over pairs [start, start + count): plain numbers throughout (no Eigen) and
+// selects instead of branches, the form the compiler vectorises.
+void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, BlockLoads& out) {
+    const std::int32_t* __restrict first = arrays.first;
+    const std::int32_t* __restrict second = arrays.second;
+    const Real* __restrict G = arrays.geometry;
+    const Real* __restrict M = arrays.motion;
+    const MaterialId* __restrict material = arrays.material;
+    const PairParams* __restrict pairTable = arrays.pairTable;
+    const std::int32_t nMaterials = arrays.nMaterials;
+    Real* __restrict H = arrays.history;
+    Real* __restrict O = arrays.output;
+    const Real dt = arrays.dt;
+    // History and pair constants are staged in block-local arrays first, so that the
+    // vectorised loop reads and writes only contiguous lanes and gathered sphere data.
+    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
+    alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        for (int c = 0; c < 5; ++c) hist[c][i] = H[5 * k + c];
+        const PairParams& pair = pairTable[material[first[k]] * nMaterials + material[second[k]]];
+        eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
+    }
+#pragma omp simd
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        // ga/gb index x y z r of the two spheres, ma/mb their v and ω.
+        const std::int64_t ga = 4 * std::int64_t(first[k]), gb = 4 * std::int64_t(second[k]);
+        const std::int64_t ma = 6 * std::int64_t(first[k]), mb = 6 * std::int64_t(second[k]);
+        const Real ra = G[ga + 3], rb = G[gb + 3];
+        const Real dx = G[gb + 0] - G[ga + 0], dy = G[gb + 1] - G[ga + 1],
+                   dz = G[gb + 2] - G[ga + 2];
+        const Real reach = ra + rb;
+        const Real dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const bool touches = dist < reach;
+        const Real inv = 1 / dist;
+        const Real nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        const Real overlap = touches ? reach - dist : Real(0);
+        const Real armA = ra - 0.5 * overlap, armB = rb - 0.5 * overlap;
+        // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
+        // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
+        const Real wax = M[ma + 3], way = M[ma + 4], waz = M[ma + 5];
+        const Real wbx = M[mb + 3], wby = M[mb + 4], wbz = M[mb + 5];
+        const Real wx = armB * wbx + armA * wax, wy = armB * wby + armA * way,
+                   wz = armB * wbz + armA * waz;
+        const Real rx = M[mb + 0] - M[ma + 0] - (wy * nz - wz * ny);
+        const Real ry = M[mb + 1] - M[ma + 1] - (wz * nx - wx * nz);
+        const Real rz = M[mb + 2] - M[ma + 2] - (wx * ny - wy * nx);
+        const Real rn = rx * nx + ry * ny + rz * nz;
+        const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt,
+                   duz = (rz - rn * nz) * dt;
+        const Real twist = 0.5 * dt * (nx * (wax + wbx) + ny * (way + wby) + nz * (waz + wbz));
+        Real sx = hist[0][i], sy = hist[1][i], sz = hist[2][i];
+        Real slide = hist[3][i], work = hist[4][i];
+        law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
+        Real fxk, fyk, fzk, fn, sliding, kn, ks;
+        law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
+                          PairParams{eStar[i], gStar[i], friction[i]}, sx, sy, sz, slide, work,
+                          fxk, fyk, fzk, fn, sliding, kn, ks);
+        // A candidate that does not touch: no force, and its shear spring is cut.
+        const Real keep = touches ? Real(1) : Real(0);
+        fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
+        fresh[3][i] = touches ? slide : hist[3][i];
+        fresh[4][i] = touches ? work : hist[4][i];
+        outs[0][i] = keep * fn, outs[1][i] = keep * sliding, outs[2][i] = overlap;
+        fxk *= keep, fyk *= keep, fzk *= keep;
+        // Both contact arms lie along n, so each torque is −arm · (n × F).
+        out.fx[i] = fxk, out.fy[i] = fyk, out.fz[i] = fzk;
+        out.tx[i] = ny * fzk - nz * fyk;
+        out.ty[i] = nz * fxk - nx * fzk;
+        out.tz[i] = nx * fyk - ny * fxk;
+        out.armA[i] = armA, out.armB[i] = armB;
+        out.touching[i] = keep;
+    }
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        for (int c = 0; c < 5; ++c) H[5 * k + c] = fresh[c][i];
+        for (int c = 0; c < 3; ++c) O[3 * k + c] = outs[c][i];
+    }
+}
+
 } // namespace
 
 void Simulation::computeContactForces() {
@@ -41,76 +145,37 @@ void Simulation::computeContactForces() {
     const SphereGeometry* geometry = m_spheres.geometry.data();
     const SphereMotion* motion = m_spheres.motion.data();
     const MaterialId* material = m_spheres.material.data();
-    const std::uint64_t* keys = m_sphereContacts.keys.data();
-    ShearHistory* history = m_sphereContacts.history.data();
-    ContactOutput* output = m_sphereContacts.output.data();
-    const PairParams* pairTable = m_pairParams.data();
-    const std::int32_t nMaterials = std::int32_t(m_materials.size());
+    const PairArrays arrays{m_sphereContacts.first.data(),
+                            m_sphereContacts.second.data(),
+                            &geometry->position.x(),
+                            &motion->velocity.x(),
+                            material,
+                            m_pairParams.data(),
+                            std::int32_t(m_materials.size()),
+                            &m_sphereContacts.history.data()->shearForce.x(),
+                            &m_sphereContacts.output.data()->normalForce,
+                            dt};
     const std::int32_t partitions = m_partitions.count();
 
     parallelFor(m_settings.threads, partitions, [&](std::int64_t p) {
         Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
+        BlockLoads loads;
         const std::int64_t end = m_partitions.endPair(p);
         // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
         // vectorises), then the forces of the touching pairs are scattered in order.
         for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
             const int count = int(std::min<std::int64_t>(kBlock, end - start));
-            alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
-            alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
-            alignas(64) Real armsA[kBlock], armsB[kBlock];
-            alignas(64) std::int32_t touching[kBlock];
-#pragma omp simd
+            lawOverBlock(arrays, start, count, loads);
             for (int i = 0; i < count; ++i) {
-                const std::int64_t k = start + i;
-                const std::int32_t a = keyFirst(keys[k]), b = keySecond(keys[k]);
-                const SphereGeometry& ga = geometry[a];
-                const SphereGeometry& gb = geometry[b];
-                const Vec3 d = gb.position - ga.position;
-                const Real reach = ga.radius + gb.radius;
-                const Real dist = std::sqrt(d.squaredNorm());
-                const bool touches = dist < reach;
-                const Vec3 n = d * (1 / dist);
-                const Real overlap = touches ? reach - dist : Real(0);
-                const Real armA = ga.radius - 0.5 * overlap, armB = gb.radius - 0.5 * overlap;
-                // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
-                // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
-                const Vec3 relative =
-                    motion[b].velocity - motion[a].velocity -
-                    (armB * motion[b].angularVelocity + armA * motion[a].angularVelocity)
-                        .cross(n);
-                const Vec3 tangential = relative - n * n.dot(relative);
-                const Real meanSpin =
-                    0.5 * n.dot(motion[a].angularVelocity + motion[b].angularVelocity);
-                ShearHistory h = history[k];
-                rotateShearForce(h.shearForce, n, meanSpin * dt);
-                const ContactResponse r =
-                    hertzMindlin(n, overlap, ga.radius * gb.radius / reach, tangential * dt,
-                                 pairTable[material[a] * nMaterials + material[b]], h);
-                // A candidate that does not touch: no force, and its shear spring is cut.
-                history[k].shearForce = touches ? h.shearForce : Vec3::Zero();
-                history[k].slidingDistance = touches ? h.slidingDistance
-                                                     : history[k].slidingDistance;
-                history[k].frictionalWork = touches ? h.frictionalWork
-                                                    : history[k].frictionalWork;
-                output[k] = touches ? ContactOutput{r.normalForce, r.sliding, overlap}
-                                    : ContactOutput{};
-                const Vec3 f = touches ? r.force : Vec3::Zero();
-                // Both contact arms lie along n, so each torque is −arm · (n × F).
-                const Vec3 nf = n.cross(f);
-                fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
-                tx[i] = nf.x(), ty[i] = nf.y(), tz[i] = nf.z();
-                armsA[i] = armA, armsB[i] = armB;
-                touching[i] = touches;
-            }
-            for (int i = 0; i < count; ++i) {
-                if (!touching[i]) continue;
-                const Vec3 f(fx[i], fy[i], fz[i]), nf(tx[i], ty[i], tz[i]);
+                if (loads.touching[i] == 0) continue;
+                const Vec3 f(loads.fx[i], loads.fy[i], loads.fz[i]);
+                const Vec3 nf(loads.tx[i], loads.ty[i], loads.tz[i]);
                 Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
                 Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
                 accA.force -= f;
-                accA.torque -= armsA[i] * nf;
+                accA.torque -= loads.armA[i] * nf;
                 accB.force += f;
-                accB.torque -= armsB[i] * nf;
+                accB.torque -= loads.armB[i] * nf;
             }
         }
     });
