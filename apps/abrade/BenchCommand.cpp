@@ -27,7 +27,7 @@ struct BenchOptions {
     std::string statePath;
     long steps = 0;
     int threads = 1;
-    double skin = 1e-3;
+    double skin = 0; ///< 0: the engine default (a tenth of the smallest radius)
 };
 
 SimulationSettings benchSettings(const BenchOptions& o) {
@@ -96,10 +96,10 @@ void runBench(const BenchOptions& o) {
     fmt::print("{{\"case\": \"{}\", \"n_bodies\": {}, \"n_spheres\": {}, \"threads\": {}, "
                "\"steps\": {}, \"wall_s\": {:.4f}, \"steps_per_s\": {:.1f}, "
                "\"particle_steps_per_s\": {:.4g}, \"contacts\": {}, \"wall_contacts\": {}, "
-               "\"mean_z\": {:.7g}, \"builds\": {}}}\n",
+               "\"mean_z\": {:.7g}, \"builds\": {}, \"candidates\": {}}}\n",
                o.caseName, sim.bodies().size(), sim.spheres().size(), o.threads, o.steps, wall,
                double(o.steps) / wall, bodies * double(o.steps) / wall, st.sphereContacts,
-               st.wallContacts, meanZ, sim.buildCount());
+               st.wallContacts, meanZ, sim.buildCount(), sim.sphereContacts().size());
 }
 
 } // namespace
@@ -117,7 +117,8 @@ void registerBenchCommand(CLI::App& app) {
         ->required()
         ->check(CLI::PositiveNumber);
     cmd->add_option("--threads", options->threads, "OpenMP threads")->check(CLI::PositiveNumber);
-    cmd->add_option("--skin", options->skin, "Verlet skin, m")->check(CLI::PositiveNumber);
+    cmd->add_option("--skin", options->skin, "Verlet skin, m (default: 0.1 x smallest radius)")
+        ->check(CLI::PositiveNumber);
     cmd->callback([options] { runBench(*options); });
 }
 

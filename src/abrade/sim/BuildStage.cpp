@@ -127,10 +127,15 @@ void Simulation::buildContacts() {
     }
     for (std::uint64_t key : m_wallContacts.keys) active[m_spheres.body[keyFirst(key)]] = 1;
     m_activeBodies.clear();
+    m_activeClumps.clear();
+    m_hasIdleClumps = false;
     for (std::size_t i = 0; i < nBodies; ++i) {
+        const bool lone = m_bodies.isLoneSphere[i];
         if (active[i]) {
             m_activeBodies.push_back(BodyId(i));
+            if (!lone) m_activeClumps.push_back(BodyId(i));
         } else {
+            m_hasIdleClumps = m_hasIdleClumps || !lone;
             m_bodies.contactForce[i].setZero();
             m_bodies.contactTorque[i].setZero();
         }

@@ -43,7 +43,10 @@ void Simulation::integrateBodies() {
             return;
         case Motion::Prescribed:
             b.position[i] += b.velocity[i] * dt;
-            if (!lone) b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
+            if (lone)
+                placeMembers(i);
+            else
+                b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
             return;
         case Motion::Free:
             break;
@@ -61,6 +64,7 @@ void Simulation::integrateBodies() {
             const Real invInertia = b.inverseInertia[i][0];
             dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
             b.angularVelocity[i] += torque * (dt * invInertia);
+            placeMembers(i); // a lone sphere is its own member: place it while it is hot
             return;
         }
         Quat& q = b.orientation[i];
@@ -102,11 +106,12 @@ void Simulation::placeMembers(std::int64_t i) {
 }
 
 void Simulation::updateMemberSpheres() {
-    // Only bodies with candidate contacts need their members every step; the others are
-    // placed when the contact list is rebuilt or when someone reads the spheres.
-    const std::int64_t n = std::int64_t(m_activeBodies.size());
-    parallelFor(m_settings.threads, n, [&](std::int64_t k) { placeMembers(m_activeBodies[k]); });
-    m_spheresStale = m_activeBodies.size() < m_bodies.size();
+    // Lone spheres were placed as they were integrated. Of the clumps, only those with
+    // candidate contacts need their members every step; the others are placed when the
+    // contact list is rebuilt or when someone reads the spheres.
+    const std::int64_t n = std::int64_t(m_activeClumps.size());
+    parallelFor(m_settings.threads, n, [&](std::int64_t k) { placeMembers(m_activeClumps[k]); });
+    m_spheresStale = m_hasIdleClumps;
 }
 
 void Simulation::placeAllMembers() {

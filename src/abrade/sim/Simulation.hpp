@@ -111,8 +111,10 @@ private:
     std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
     /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
     std::vector<std::int32_t> m_wallStart;
-    std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (members kept placed)
-    bool m_spheresStale = false;        ///< members of inactive bodies lag their bodies
+    std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (their loads reduced)
+    std::vector<BodyId> m_activeClumps; ///< active bodies of several spheres (members placed)
+    bool m_hasIdleClumps = false;       ///< some clump has no candidate contact
+    bool m_spheresStale = false;        ///< members of idle clumps lag their bodies
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;
