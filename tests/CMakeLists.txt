@@ -8,7 +8,10 @@ target_link_libraries(abrade_tests PRIVATE abrade_lib GTest::gtest GTest::gtest_
 target_compile_definitions(abrade_tests PRIVATE
     ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
     ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(abrade_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Passive waiting: a spinning OpenMP thread on a busy 2-core machine slows the 2-thread
+# determinism tests tenfold; results do not depend on it.
+gtest_discover_tests(abrade_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 # Command-line tests: each runs the real program on a file under tests/cli/.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

@@ -21,6 +21,7 @@ namespace {
 struct RunOptions {
     std::string experiment;
     std::string outDir; ///< overrides output.directory when given
+    int threads = 0;    ///< overrides simulation.threads when > 0
 };
 
 using Clock = std::chrono::steady_clock;
@@ -50,7 +51,8 @@ private:
 };
 
 void runExperiment(const RunOptions& o) {
-    const ExperimentConfig config = loadExperiment(o.experiment);
+    ExperimentConfig config = loadExperiment(o.experiment);
+    if (o.threads > 0) config.simulation.threads = o.threads;
     std::unique_ptr<Simulation> sim = buildBoxDrop(config, o.experiment);
     const std::filesystem::path out =
         o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir);
@@ -93,6 +95,8 @@ void registerRunCommand(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("run", "Run an experiment file");
     cmd->add_option("experiment", options->experiment, "experiment file (TOML)")->required();
     cmd->add_option("--out", options->outDir, "output folder (default: output.directory)");
+    cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads)")
+        ->check(CLI::PositiveNumber);
     cmd->callback([options] { runExperiment(*options); });
 }
 

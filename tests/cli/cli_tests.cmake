@@ -29,3 +29,10 @@ add_test(NAME cli_good_tiny
          COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
                  -DINPUT=${ABRADE_CLI_DIR}/good/tiny.toml -DOUT=${ABRADE_CLI_OUT}/good_tiny
                  -P ${ABRADE_CLI_DIR}/expect_success.cmake)
+
+# The same input gives the same CSV, bit for bit, with 1 and 2 threads.
+add_test(NAME cli_same_csv_for_1_and_2_threads
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
+                 -DINPUT=${ABRADE_CLI_DIR}/good/determinism.toml -DOUT=${ABRADE_CLI_OUT}/threads
+                 -P ${ABRADE_CLI_DIR}/expect_same_csv_for_threads.cmake)
+set_tests_properties(cli_same_csv_for_1_and_2_threads PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -76,7 +76,8 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
-        for (int c = 0; c < 5; ++c) hist[c][i] = H[5 * k + c];
+        for (int c = 0; c < 5; ++c)
+            hist[c][i] = H[5 * k + c];
         const PairParams& pair = pairTable[material[first[k]] * nMaterials + material[second[k]]];
         eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
     }
@@ -106,16 +107,15 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
         const Real ry = M[mb + 1] - M[ma + 1] - (wz * nx - wx * nz);
         const Real rz = M[mb + 2] - M[ma + 2] - (wx * ny - wy * nx);
         const Real rn = rx * nx + ry * ny + rz * nz;
-        const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt,
-                   duz = (rz - rn * nz) * dt;
+        const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt, duz = (rz - rn * nz) * dt;
         const Real twist = 0.5 * dt * (nx * (wax + wbx) + ny * (way + wby) + nz * (waz + wbz));
         Real sx = hist[0][i], sy = hist[1][i], sz = hist[2][i];
         Real slide = hist[3][i], work = hist[4][i];
         law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
         Real fxk, fyk, fzk, fn, sliding, kn, ks;
         law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
-                          PairParams{eStar[i], gStar[i], friction[i]}, sx, sy, sz, slide, work,
-                          fxk, fyk, fzk, fn, sliding, kn, ks);
+                          PairParams{eStar[i], gStar[i], friction[i]}, sx, sy, sz, slide, work, fxk,
+                          fyk, fzk, fn, sliding, kn, ks);
         // A candidate that does not touch: no force, and its shear spring is cut.
         const Real keep = touches ? Real(1) : Real(0);
         fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
@@ -133,8 +133,10 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
     }
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
-        for (int c = 0; c < 5; ++c) H[5 * k + c] = fresh[c][i];
-        for (int c = 0; c < 3; ++c) O[3 * k + c] = outs[c][i];
+        for (int c = 0; c < 5; ++c)
+            H[5 * k + c] = fresh[c][i];
+        for (int c = 0; c < 3; ++c)
+            O[3 * k + c] = outs[c][i];
     }
 }
 
@@ -157,28 +159,31 @@ void Simulation::computeContactForces() {
                             dt};
     const std::int32_t partitions = m_partitions.count();
 
-    parallelFor(m_settings.threads, partitions, [&](std::int64_t p) {
-        Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
-        BlockLoads loads;
-        const std::int64_t end = m_partitions.endPair(p);
-        // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
-        // vectorises), then the forces of the touching pairs are scattered in order.
-        for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
-            const int count = int(std::min<std::int64_t>(kBlock, end - start));
-            lawOverBlock(arrays, start, count, loads);
-            for (int i = 0; i < count; ++i) {
-                if (loads.touching[i] == 0) continue;
-                const Vec3 f(loads.fx[i], loads.fy[i], loads.fz[i]);
-                const Vec3 nf(loads.tx[i], loads.ty[i], loads.tz[i]);
-                Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
-                Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
-                accA.force -= f;
-                accA.torque -= loads.armA[i] * nf;
-                accB.force += f;
-                accB.torque -= loads.armB[i] * nf;
+    parallelFor(
+        m_settings.threads, partitions,
+        [&](std::int64_t p) {
+            Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
+            BlockLoads loads;
+            const std::int64_t end = m_partitions.endPair(p);
+            // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
+            // vectorises), then the forces of the touching pairs are scattered in order.
+            for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
+                const int count = int(std::min<std::int64_t>(kBlock, end - start));
+                lawOverBlock(arrays, start, count, loads);
+                for (int i = 0; i < count; ++i) {
+                    if (loads.touching[i] == 0) continue;
+                    const Vec3 f(loads.fx[i], loads.fy[i], loads.fz[i]);
+                    const Vec3 nf(loads.tx[i], loads.ty[i], loads.tz[i]);
+                    Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
+                    Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
+                    accA.force -= f;
+                    accA.torque -= loads.armA[i] * nf;
+                    accB.force += f;
+                    accB.torque -= loads.armB[i] * nf;
+                }
             }
-        }
-    });
+        },
+        /*serialBelow=*/2);
 
     // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
     const std::int64_t wallPairs = std::int64_t(m_wallContacts.size());
@@ -202,9 +207,9 @@ void Simulation::computeContactForces() {
         const Vec3 relative =
             motion[s].velocity - arm * motion[s].angularVelocity.cross(w.normal) - w.velocity;
         const Real meanSpin = 0.5 * w.normal.dot(motion[s].angularVelocity);
-        const Vec3 f = applyLaw(w.normal, overlap, g.radius, relative, meanSpin,
-                                pairParams(w.material, material[s]), dt, wallHistory[k],
-                                wallOutput[k]);
+        const Vec3 f =
+            applyLaw(w.normal, overlap, g.radius, relative, meanSpin,
+                     pairParams(w.material, material[s]), dt, wallHistory[k], wallOutput[k]);
         wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
     });
 }
@@ -233,7 +238,8 @@ void Simulation::reduceForces() {
     });
 
     // Walls: few of them, summed serially in key order.
-    for (PlaneWall& w : m_planes) w.force.setZero();
+    for (PlaneWall& w : m_planes)
+        w.force.setZero();
     for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
         m_planes[keySecond(m_wallContacts.keys[k])].force -= wallLoads[k].force;
 }

@@ -11,10 +11,16 @@
 
 namespace abrade {
 
-/// Calls body(i) for every i in [0, n): in order on the calling thread when threads == 1,
-/// otherwise split into static chunks over `threads` OpenMP threads.
-template <class Body> void parallelFor(int threads, std::int64_t n, Body&& body) {
-    if (threads == 1) {
+/// Loops shorter than this run on the calling thread: a team costs more than they do.
+inline constexpr std::int64_t kSerialBelow = 64;
+
+/// Calls body(i) for every i in [0, n): in order on the calling thread when threads == 1
+/// or n < serialBelow, otherwise split into static chunks over `threads` OpenMP threads.
+/// Pass a smaller serialBelow for loops whose items are heavy (e.g. partitions of pairs).
+template <class Body>
+void parallelFor(int threads, std::int64_t n, Body&& body,
+                 std::int64_t serialBelow = kSerialBelow) {
+    if (threads == 1 || n < serialBelow) {
         for (std::int64_t i = 0; i < n; ++i)
             body(i);
         return;
@@ -28,7 +34,7 @@ template <class Body> void parallelFor(int threads, std::int64_t n, Body&& body)
 /// so the result does not depend on the number of threads.
 template <class Value> Real parallelMax(int threads, std::int64_t n, Value&& value) {
     Real largest = 0;
-    if (threads == 1) {
+    if (threads == 1 || n < kSerialBelow) {
         for (std::int64_t i = 0; i < n; ++i)
             largest = std::max(largest, value(i));
         return largest;
