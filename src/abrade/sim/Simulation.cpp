@@ -146,38 +146,41 @@ Real Simulation::criticalTimeStep() const {
                                                        m.shearModulus, m.poisson, m.density));
     }
     // Contact-based estimate √(m/K), √(I/K_rot) from the current contact stiffnesses
-    // k_n + k_s = (2E* + 8G*)√(R*δ) (physics.md §4): Hertz stiffness grows with force, so
-    // this tightens under load.
+    // k_n = 2E*√(R*δ), k_s = 8G*√(R*δ) (physics.md §4): Hertz stiffness grows with force,
+    // so this tightens under load. K = Σ(k_n + k_s); about the centroid, with arm r from
+    // it to the contact point, K_rot = Σ(k_s |r|² + k_n |r × n|²): the normal spring
+    // resists rotation only through the part of the arm across the normal.
     std::vector<Real> stiffness(m_bodies.size(), 0), rotational(m_bodies.size(), 0);
-    auto add = [&](SphereId sphere, Real k, const Vec3& point) {
+    auto add = [&](SphereId sphere, Real contactRadius, const PairParams& pair, const Vec3& point,
+                   const Vec3& normal) {
         const BodyId b = m_spheres.body[sphere];
-        stiffness[b] += k;
-        rotational[b] += k * (point - m_bodies.position[b]).squaredNorm();
+        const Real kn = 2 * pair.eStar * contactRadius, ks = 8 * pair.gStar * contactRadius;
+        const Vec3 arm = point - m_bodies.position[b];
+        stiffness[b] += kn + ks;
+        rotational[b] += ks * arm.squaredNorm() + kn * arm.cross(normal).squaredNorm();
     };
     for (std::size_t k = 0; k < m_sphereContacts.size(); ++k) {
         const Real overlap = m_sphereContacts.output[k].overlap;
         if (overlap <= 0) continue;
-        const SphereId a = keyFirst(m_sphereContacts.keys[k]);
-        const SphereId b = keySecond(m_sphereContacts.keys[k]);
+        const SphereId a = m_sphereContacts.first[k], b = m_sphereContacts.second[k];
         const SphereGeometry& ga = m_spheres.geometry[a];
         const SphereGeometry& gb = m_spheres.geometry[b];
         const PairParams& pair = pairParams(m_spheres.material[a], m_spheres.material[b]);
         const Real effRadius = ga.radius * gb.radius / (ga.radius + gb.radius);
-        const Real kContact = (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(effRadius * overlap);
-        const Vec3 point = ga.position + (gb.position - ga.position).normalized() *
-                                             (ga.radius - 0.5 * overlap);
-        add(a, kContact, point);
-        add(b, kContact, point);
+        const Real contactRadius = std::sqrt(effRadius * overlap);
+        const Vec3 n = (gb.position - ga.position).normalized();
+        const Vec3 point = ga.position + n * (ga.radius - 0.5 * overlap);
+        add(a, contactRadius, pair, point, n);
+        add(b, contactRadius, pair, point, n);
     }
     for (std::size_t k = 0; k < m_wallContacts.size(); ++k) {
         const Real overlap = m_wallContacts.output[k].overlap;
         if (overlap <= 0) continue;
-        const SphereId s = keyFirst(m_wallContacts.keys[k]);
-        const PlaneWall& w = m_planes[keySecond(m_wallContacts.keys[k])];
+        const SphereId s = m_wallContacts.first[k];
+        const PlaneWall& w = m_planes[m_wallContacts.second[k]];
         const SphereGeometry& g = m_spheres.geometry[s];
-        const PairParams& pair = pairParams(w.material, m_spheres.material[s]);
-        add(s, (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(g.radius * overlap),
-            g.position - w.normal * (g.radius - 0.5 * overlap));
+        add(s, std::sqrt(g.radius * overlap), pairParams(w.material, m_spheres.material[s]),
+            g.position - w.normal * (g.radius - 0.5 * overlap), w.normal);
     }
     for (std::size_t b = 0; b < m_bodies.size(); ++b) {
         if (m_bodies.motion[b] != Motion::Free) continue;
