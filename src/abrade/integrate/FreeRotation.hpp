@@ -19,8 +19,11 @@ namespace detail {
 /// (so |L| and L_axis are kept), and free of trigonometric calls.
 inline void rotor(int axis, Quat& q, Vec3& bodyMomentum, const Vec3& inverseInertia, Real h) {
     const Real t = Real(0.5) * bodyMomentum[axis] * h * inverseInertia[axis];
-    const Real inv = 1 / (1 + t * t);
-    const Real c = (1 - t * t) * inv, s = 2 * t * inv;
+    // 1/(1 + t²): a DEM step turns a body by far less than 1e-3 rad, where the series
+    // (error below t⁸ < 1e-24) replaces a long-latency division in this serial chain.
+    const Real t2 = t * t;
+    const Real inv = t2 < 1e-6 ? 1 - t2 * (1 - t2 * (1 - t2)) : 1 / (1 + t2);
+    const Real c = (1 - t2) * inv, s = 2 * t * inv;
     const int i = (axis + 1) % 3, j = (axis + 2) % 3;
     const Real li = bodyMomentum[i], lj = bodyMomentum[j];
     bodyMomentum[i] = c * li + s * lj;

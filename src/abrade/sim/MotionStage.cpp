@@ -76,7 +76,8 @@ void Simulation::integrateBodies() {
             // Kick the world angular momentum by the full step...
             b.angularMomentum[i] += torque * dt;
         }
-        // ...then drift the free rotor.
+        // ...then drift the free rotor (the identity for a body without angular momentum).
+        if (b.angularMomentum[i].squaredNorm() == 0) return;
         const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
         b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
     });
