@@ -2,6 +2,7 @@
 
 #include "abrade/core/Error.hpp"
 #include "abrade/io/GzLineReader.hpp"
+#include "abrade/io/TextFields.hpp"
 
 #include <array>
 #include <charconv>
@@ -19,30 +20,6 @@ namespace {
 /// Largest accepted | |q| - 1 | of a clump orientation: far above the 1e-10 left by the
 /// file's 10 significant digits, far below any quaternion that was not meant to be unit.
 constexpr Real kQuaternionNormTolerance = 1e-6;
-
-std::vector<std::string_view> splitFields(std::string_view line) {
-    std::vector<std::string_view> fields;
-    constexpr std::string_view kSpace = " \t\r\v\f";
-    std::size_t start = line.find_first_not_of(kSpace);
-    while (start != std::string_view::npos) {
-        const std::size_t end = line.find_first_of(kSpace, start);
-        fields.push_back(line.substr(start, end - start));
-        start = end == std::string_view::npos ? end : line.find_first_not_of(kSpace, end);
-    }
-    return fields;
-}
-
-/// The whole of `text` as a finite double, or nothing.
-std::optional<Real> parseFiniteReal(std::string_view text) {
-    // from_chars rejects a leading '+', which a hand-edited file may well have.
-    if (text.size() > 1 && text.front() == '+') text.remove_prefix(1);
-    Real value = 0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-        return std::nullopt;
-    }
-    return value;
-}
 
 /// The whole of `text` as a non-negative integer, or nothing.
 std::optional<std::size_t> parseCount(std::string_view text) {
