@@ -89,25 +89,6 @@ void validate(std::span<const Sphere> spheres, Real density, const VoxelOptions&
     }
 }
 
-/// Fills principalMoments and principalAxes from inertia. Axes are made unique for a
-/// non-degenerate tensor: the largest component of the first two columns is positive and the
-/// third is their cross product, so the frame is a proper rotation.
-void diagonalise(MassProperties& props) {
-    const Eigen::SelfAdjointEigenSolver<Mat3> solver(props.inertia);
-    if (solver.info() != Eigen::Success) {
-        throw NumericalError("inertia tensor of a sphere union could not be diagonalised");
-    }
-    props.principalMoments = solver.eigenvalues();
-    Mat3 axes = solver.eigenvectors();
-    for (int c = 0; c < 2; ++c) {
-        Eigen::Index largest = 0;
-        axes.col(c).cwiseAbs().maxCoeff(&largest);
-        if (axes(largest, c) < 0.0) axes.col(c) = -axes.col(c);
-    }
-    axes.col(2) = axes.col(0).cross(axes.col(1));
-    props.principalAxes = axes;
-}
-
 MassProperties solidSphere(const Sphere& s, Real density) {
     MassProperties props{};
     props.volume = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
@@ -274,6 +255,22 @@ bool converged(const MassProperties& coarser, const MassProperties& coarse,
 
 } // namespace
 
+void diagonaliseInertia(MassProperties& props) {
+    const Eigen::SelfAdjointEigenSolver<Mat3> solver(props.inertia);
+    if (solver.info() != Eigen::Success) {
+        throw NumericalError("inertia tensor could not be diagonalised");
+    }
+    props.principalMoments = solver.eigenvalues();
+    Mat3 axes = solver.eigenvectors();
+    for (int c = 0; c < 2; ++c) {
+        Eigen::Index largest = 0;
+        axes.col(c).cwiseAbs().maxCoeff(&largest);
+        if (axes(largest, c) < 0.0) axes.col(c) = -axes.col(c);
+    }
+    axes.col(2) = axes.col(0).cross(axes.col(1));
+    props.principalAxes = axes;
+}
+
 MassProperties unionMassProperties(std::span<const Sphere> spheres, Real density,
                                    const VoxelOptions& options) {
     validate(spheres, density, options);
@@ -316,7 +313,7 @@ MassProperties unionMassProperties(std::span<const Sphere> spheres, Real density
         h /= kRefinement;
     }
     MassProperties result = levels.back();
-    diagonalise(result);
+    diagonaliseInertia(result);
     return result;
 }
 

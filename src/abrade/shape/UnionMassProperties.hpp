@@ -40,6 +40,13 @@ struct MassProperties {
     Real voxelSize;
 };
 
+/// Fills props.principalMoments (ascending) and props.principalAxes from props.inertia
+/// (SelfAdjointEigenSolver). The axes are made unique for a non-degenerate tensor: the
+/// largest component of each of the first two columns is positive and the third is their
+/// cross product, so the frame is a proper rotation. Throws NumericalError if the solver
+/// fails.
+void diagonaliseInertia(MassProperties& props);
+
 /// Mass properties of the union of `spheres` (input frame, m) at uniform `density` (kg/m^3).
 /// A voxel whose centre lies in any member counts once (physics.md §3); the voxel size is
 /// refined until `options.relativeTolerance` is met. A union equal to one of its members is
