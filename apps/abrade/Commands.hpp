@@ -11,10 +11,14 @@ void registerBenchCommand(CLI::App& app);
 /// `abrade run`: runs an experiment file (RunCommand.cpp).
 void registerRunCommand(CLI::App& app);
 
+/// `abrade clump`: fits a clump of spheres to an STL mesh (ClumpCommand.cpp).
+void registerClumpCommand(CLI::App& app);
+
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
     registerRunCommand(app);
     registerBenchCommand(app);
+    registerClumpCommand(app);
 }
 
 } // namespace abrade::app
