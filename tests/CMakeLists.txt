@@ -4,6 +4,7 @@ include(GoogleTest)
 file(GLOB_RECURSE ABRADE_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp verification/*.cpp)
 add_executable(abrade_tests ${ABRADE_TEST_SOURCES})
 target_link_libraries(abrade_tests PRIVATE abrade_lib GTest::gtest GTest::gtest_main)
+target_include_directories(abrade_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Tests that write files (CSV curves for docs/) put them under the build tree.
 target_compile_definitions(abrade_tests PRIVATE
     ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"

@@ -1,3 +1,4 @@
+#include "support/InputErrorMessage.hpp"
 #include "abrade/io/AtomicFile.hpp"
 
 #include "abrade/core/Error.hpp"
@@ -17,16 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Runs `action`, expects an InputError and returns its message.
-template <class F> std::string inputErrorMessage(F&& action) {
-    try {
-        action();
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "no InputError thrown";
-    return "";
-}
+using test::inputErrorMessage;
 
 TEST(AtomicFileWriter, CommitReplacesTheFileAndLeavesNoTemporary) {
     const fs::path directory = test::freshTestDirectory("AtomicCommit");

@@ -1,3 +1,4 @@
+#include "support/InputErrorMessage.hpp"
 #include "abrade/io/ClumpTemplateFile.hpp"
 
 #include "abrade/core/Error.hpp"
@@ -15,15 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class F> std::string inputErrorMessage(F&& action) {
-    try {
-        action();
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "no InputError thrown";
-    return "";
-}
+using test::inputErrorMessage;
 
 /// A template from 40 random overlapping spheres: values with all 17 digits in use.
 ClumpTemplate randomTemplate() {

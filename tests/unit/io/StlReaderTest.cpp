@@ -1,3 +1,4 @@
+#include "support/InputErrorMessage.hpp"
 #include "abrade/io/StlReader.hpp"
 
 #include "abrade/core/Error.hpp"
@@ -21,16 +22,7 @@ using test::scratchDirectory;
 using test::writeAsciiStl;
 using test::writeBytes;
 
-/// Runs `action`, expects an InputError and returns its message.
-template <class F> std::string inputErrorMessage(F&& action) {
-    try {
-        action();
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "no InputError thrown";
-    return "";
-}
+using test::inputErrorMessage;
 
 /// Checks that `read` is `original` with vertices renumbered one-to-one (so welding merged
 /// exactly the corners that `original` shares), each position mapped through `round`.

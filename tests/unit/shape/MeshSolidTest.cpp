@@ -1,3 +1,4 @@
+#include "support/InputErrorMessage.hpp"
 #include "abrade/shape/MeshSolid.hpp"
 
 #include "abrade/core/Error.hpp"
@@ -17,15 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace abrade::test;
 
-template <class F> std::string inputErrorMessage(F&& action) {
-    try {
-        action();
-    } catch (const InputError& error) {
-        return error.what();
-    }
-    ADD_FAILURE() << "no InputError thrown";
-    return "";
-}
+using test::inputErrorMessage;
 
 /// Writes `mesh` as an ASCII STL, reads it back and checks it: the path the command line
 /// takes. Returns the error message.
