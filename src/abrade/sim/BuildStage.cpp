@@ -44,6 +44,7 @@ void Simulation::rebuildContactsIfNeeded() {
     const Real spheres = maxDisplacementSinceBuild();
     Real walls = 0;
     for (const PlaneWall& p : m_planes) walls = std::max(walls, p.travelSinceBuild);
+    walls = std::max(walls, maxMeshDisplacementSinceBuild());
     // Two spheres close their gap by at most 2·max; a sphere and a wall by max + travel.
     // (NaN positions compare false here; the fault check of the run reports them.)
     if (2 * spheres > m_settings.skin || spheres + walls > m_settings.skin) buildContacts();
@@ -114,6 +115,8 @@ void Simulation::buildContacts() {
     std::sort(wallKeys.begin(), wallKeys.end());
     m_wallContacts.rebuild(std::move(wallKeys));
 
+    buildMeshContacts();
+
     m_partitions.build(m_sphereContacts.keys, m_spheres.size());
     m_wallLoads.assign(m_wallContacts.size(), ForcePartitions::Accumulator{});
     m_wallStart.assign(m_spheres.size() + 1, 0);
@@ -126,6 +129,7 @@ void Simulation::buildContacts() {
         active[m_spheres.body[keySecond(key)]] = 1;
     }
     for (std::uint64_t key : m_wallContacts.keys) active[m_spheres.body[keyFirst(key)]] = 1;
+    for (std::uint64_t key : m_meshContacts.groupKeys()) active[m_spheres.body[keyFirst(key)]] = 1;
     m_activeBodies.clear();
     for (std::size_t i = 0; i < nBodies; ++i) {
         if (active[i]) {

@@ -142,6 +142,8 @@ void Simulation::computeContactForces() {
                                 wallOutput[k]);
         wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
     });
+
+    computeMeshContactForces();
 }
 
 void Simulation::reduceForces() {
@@ -160,6 +162,7 @@ void Simulation::reduceForces() {
                 acc.force += wallLoads[k].force;
                 acc.torque += wallLoads[k].torque;
             }
+            m_meshContacts.addSphereLoads(s, acc);
             force += acc.force;
             torque += acc.torque + (m_spheres.geometry[s].position - centre).cross(acc.force);
         }
@@ -171,6 +174,7 @@ void Simulation::reduceForces() {
     for (PlaneWall& w : m_planes) w.force.setZero();
     for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
         m_planes[keySecond(m_wallContacts.keys[k])].force -= wallLoads[k].force;
+    reduceMeshForces();
 }
 
 } // namespace abrade

@@ -179,6 +179,7 @@ Real Simulation::criticalTimeStep() const {
         add(s, (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(g.radius * overlap),
             g.position - w.normal * (g.radius - 0.5 * overlap));
     }
+    addMeshContactStiffness(stiffness, rotational);
     for (std::size_t b = 0; b < m_bodies.size(); ++b) {
         if (m_bodies.motion[b] != Motion::Free) continue;
         if (stiffness[b] > 0)
@@ -195,6 +196,7 @@ void Simulation::step() {
     computeContactForces();
     reduceForces();
     integrateBodies();
+    moveMeshWalls();
     updateMemberSpheres();
     rebuildContactsIfNeeded();
     m_time += m_dt;
@@ -232,6 +234,7 @@ SimulationStats Simulation::stats() const {
     };
     count(m_sphereContacts, s.sphereContacts);
     count(m_wallContacts, s.wallContacts);
+    m_meshContacts.countTouching(s.wallContacts, contactForceSum); // mesh contacts are wall contacts
     const std::size_t contacts = s.sphereContacts + s.wallContacts;
     Real unbalancedSum = 0;
     std::size_t freeBodies = 0;

@@ -5,9 +5,12 @@
 #include "abrade/contact/BodyGrid.hpp"
 #include "abrade/contact/ContactSet.hpp"
 #include "abrade/contact/ForcePartitions.hpp"
+#include "abrade/contact/MeshContactList.hpp"
+#include "abrade/contact/MeshWall.hpp"
 #include "abrade/contact/PlaneWall.hpp"
 #include "abrade/law/Material.hpp"
 #include "abrade/shape/Sphere.hpp"
+#include "abrade/shape/TriangleMesh.hpp"
 #include "abrade/sim/SimulationSettings.hpp"
 #include "abrade/state/BodyStore.hpp"
 #include "abrade/state/SphereStore.hpp"
@@ -46,6 +49,11 @@ public:
                      const Vec3& velocity = Vec3::Zero());
     /// Adds an infinite plane wall (particles on the side the normal points to).
     PlaneId addPlane(const Vec3& point, const Vec3& normal, MaterialId material);
+    /// Adds a triangulated wall (two-sided, vertices at rest) and returns its id; the
+    /// simulation owns the mesh from then on. Throws InputError for a malformed mesh (see
+    /// MeshTopology), std::invalid_argument for an unknown material, no triangles or a
+    /// non-finite vertex.
+    MeshId addMesh(TriangleMesh mesh, MaterialId material);
 
     /// Sets how a body moves; for Prescribed, it moves at (velocity, angularVelocity).
     void setMotion(BodyId body, Motion motion, const Vec3& velocity = Vec3::Zero(),
@@ -54,6 +62,9 @@ public:
     void setAppliedLoad(BodyId body, const Vec3& force, const Vec3& torque = Vec3::Zero());
     /// Sets the translation velocity of a plane wall.
     void setPlaneVelocity(PlaneId plane, const Vec3& velocity);
+    /// Sets the velocity of every vertex of a mesh wall (m/s, in vertex order, one per
+    /// vertex); each step moves vertex v by velocities[v]·Δt. Kept until set again.
+    void setMeshVertexVelocities(MeshId mesh, std::span<const Vec3> velocities);
 
     /// Advances the state by one time step.
     void step();
@@ -73,6 +84,15 @@ public:
     /// The member spheres, all placed at the current body positions.
     const SphereStore& spheres();
     const std::vector<PlaneWall>& planes() const { return m_planes; }
+    /// The mesh walls (vertices, velocities, the forces of the last step).
+    const std::vector<MeshWall>& meshes() const { return m_meshes; }
+    /// Current vertex positions of a mesh wall, m.
+    std::span<const Vec3> meshVertices(MeshId mesh) const;
+    /// Force the particles exerted on each vertex of a mesh wall at the last step, N
+    /// (contact forces shared by barycentric weights: MeshWall::vertexForces).
+    std::span<const Vec3> meshVertexForces(MeshId mesh) const;
+    /// The (sphere, mesh) candidate groups and the mesh contacts of the last step.
+    const MeshContactList& meshContacts() const { return m_meshContacts; }
     const std::vector<Material>& materials() const { return m_materials; }
     const ContactSet& sphereContacts() const { return m_sphereContacts; }
     const ContactSet& wallContacts() const { return m_wallContacts; }
@@ -94,6 +114,14 @@ private:
     void buildContacts();
     Real maxDisplacementSinceBuild() const;
     void updateTimeStep();
+    // Mesh walls (sim/MeshWallStage.cpp).
+    void buildMeshContacts();
+    void computeMeshContactForces();
+    void reduceMeshForces();
+    void moveMeshWalls();
+    Real maxMeshDisplacementSinceBuild() const;
+    void addMeshContactStiffness(std::vector<Real>& stiffness, std::vector<Real>& rotational) const;
+
     const PairParams& pairParams(MaterialId a, MaterialId b) const {
         return m_pairParams[std::size_t(a) * m_materials.size() + std::size_t(b)];
     }
@@ -104,6 +132,7 @@ private:
     BodyStore m_bodies;
     SphereStore m_spheres;
     std::vector<PlaneWall> m_planes;
+    std::vector<MeshWall> m_meshes;
 
     ContactSet m_sphereContacts; ///< keys (sphere a, sphere b), a < b, different bodies
     ContactSet m_wallContacts;   ///< keys (sphere, plane)
@@ -111,6 +140,7 @@ private:
     std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
     /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
     std::vector<std::int32_t> m_wallStart;
+    MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere
     std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (members kept placed)
     bool m_spheresStale = false;        ///< members of inactive bodies lag their bodies
     BodyGrid m_grid;

@@ -1,0 +1,220 @@
+/// Mesh walls in the step (docs/engine.md, "Mesh walls"): candidate (sphere, triangle)
+/// pairs at contact-list builds, the sphere–mesh narrow phase and the Hertz–Mindlin law at
+/// every step, the loads on spheres and mesh vertices, and the vertex motion.
+
+#include "abrade/contact/ClosestPointOnTriangle.hpp"
+#include "abrade/contact/TriangleGrid.hpp"
+#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/sim/Simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace abrade {
+
+MeshId Simulation::addMesh(TriangleMesh mesh, MaterialId material) {
+    if (material < 0 || std::size_t(material) >= m_materials.size())
+        throw std::invalid_argument("unknown material id");
+    if (mesh.triangles.empty()) throw std::invalid_argument("a mesh wall needs triangles");
+    for (const Vec3& x : mesh.vertices)
+        if (!x.allFinite()) throw std::invalid_argument("mesh vertices must be finite");
+    MeshWall wall;
+    wall.topology = MeshTopology(mesh); // validates the triangles (InputError)
+    wall.material = material;
+    const std::size_t n = mesh.vertices.size();
+    wall.vertexVelocities.assign(n, Vec3::Zero());
+    wall.vertexForces.assign(n, Vec3::Zero());
+    wall.verticesAtBuild = mesh.vertices;
+    wall.mesh = std::move(mesh);
+    m_meshes.push_back(std::move(wall));
+    m_prepared = false;
+    return MeshId(m_meshes.size() - 1);
+}
+
+void Simulation::setMeshVertexVelocities(MeshId mesh, std::span<const Vec3> velocities) {
+    MeshWall& wall = m_meshes.at(std::size_t(mesh));
+    if (velocities.size() != wall.vertexVelocities.size())
+        throw std::invalid_argument("setMeshVertexVelocities: one velocity per vertex expected");
+    std::copy(velocities.begin(), velocities.end(), wall.vertexVelocities.begin());
+}
+
+std::span<const Vec3> Simulation::meshVertices(MeshId mesh) const {
+    return m_meshes.at(std::size_t(mesh)).mesh.vertices;
+}
+
+std::span<const Vec3> Simulation::meshVertexForces(MeshId mesh) const {
+    return m_meshes.at(std::size_t(mesh)).vertexForces;
+}
+
+void Simulation::buildMeshContacts() {
+    const Real skin = m_settings.skin;
+    const int threads = m_settings.threads;
+    std::vector<std::vector<MeshCandidate>> found(static_cast<std::size_t>(threads));
+    std::vector<std::vector<std::int32_t>> near(static_cast<std::size_t>(threads));
+    TriangleGrid grid;
+    for (std::size_t m = 0; m < m_meshes.size(); ++m) {
+        const TriangleMesh& mesh = m_meshes[m].mesh;
+        grid.build(mesh);
+        // Every sphere whose surface comes within the skin of a triangle: first the
+        // triangles near the body's bounding sphere, then for each member the triangles near
+        // it by bounding sphere, then the exact distance to the triangle.
+        parallelFor(threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
+            const std::size_t thread = std::size_t(omp_get_thread_num());
+            std::vector<std::int32_t>& triangles = near[thread];
+            triangles.clear();
+            grid.query(m_bodies.position[i], m_bodies.boundingRadius[i] + skin, triangles);
+            if (triangles.empty()) return;
+            const SphereId first = m_bodies.firstSphere[i];
+            for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
+                const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+                const Real reach = g.radius + skin;
+                for (const std::int32_t t : triangles) {
+                    const Real bound = reach + grid.boundRadius(t);
+                    if ((g.position - grid.boundCentre(t)).squaredNorm() >= bound * bound) continue;
+                    const auto& tri = mesh.triangles[std::size_t(t)];
+                    const TriangleClosestPoint closest = closestPointOnTriangle(
+                        g.position, mesh.vertices[std::size_t(tri[0])],
+                        mesh.vertices[std::size_t(tri[1])], mesh.vertices[std::size_t(tri[2])]);
+                    if ((g.position - closest.point).squaredNorm() < reach * reach)
+                        found[thread].push_back({pairKey(s, std::int32_t(m)), t});
+                }
+            }
+        });
+    }
+    std::vector<MeshCandidate> candidates;
+    std::size_t total = 0;
+    for (const auto& f : found)
+        total += f.size();
+    candidates.reserve(total);
+    for (const auto& f : found)
+        candidates.insert(candidates.end(), f.begin(), f.end());
+    // Sorted, so the groups and their lists never depend on how the threads found them.
+    std::sort(candidates.begin(), candidates.end());
+    m_meshContacts.rebuild(candidates, m_spheres.size());
+    for (MeshWall& wall : m_meshes) {
+        wall.verticesAtBuild = wall.mesh.vertices;
+        wall.displacementSinceBuild = 0;
+    }
+}
+
+void Simulation::computeMeshContactForces() {
+    using Accumulator = MeshContactList::Accumulator;
+    const Real dt = m_dt;
+    m_meshContacts.beginStep();
+    parallelFor(m_settings.threads, m_meshContacts.chunkCount(), [&](std::int64_t c) {
+        const std::int32_t chunk = std::int32_t(c);
+        std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
+        std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
+        for (std::int32_t group = m_meshContacts.chunkBegin(chunk);
+             group < m_meshContacts.chunkEnd(chunk); ++group) {
+            const SphereId s = m_meshContacts.sphere(group);
+            const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+            const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+            const SphereMotion& motion = m_spheres.motion[std::size_t(s)];
+            const PairParams& pair = pairParams(wall.material, m_spheres.material[std::size_t(s)]);
+            geometry.clear();
+            sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius,
+                               m_meshContacts.candidates(group), geometry);
+            const std::span<const MeshWallContact> previous =
+                m_meshContacts.previousContacts(group);
+            matchContactHistory(previous, geometry, source);
+            Accumulator load;
+            for (std::size_t j = 0; j < geometry.size(); ++j) {
+                const MeshContact& contact = geometry[j];
+                const Vec3& n = contact.normal;
+                const Real overlap = contact.overlap;
+                // The wall's material point moves with the barycentric interpolation of its
+                // triangle's vertex velocities.
+                const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
+                const Vec3 wallVelocity =
+                    contact.barycentric[0] * wall.vertexVelocities[std::size_t(tri[0])] +
+                    contact.barycentric[1] * wall.vertexVelocities[std::size_t(tri[1])] +
+                    contact.barycentric[2] * wall.vertexVelocities[std::size_t(tri[2])];
+                // As for a plane (ContactStage.cpp): A is the wall, B the sphere, whose
+                // material point at p = x − arm·n moves at v − arm ω × n; R* = r.
+                const Real arm = g.radius - 0.5 * overlap;
+                const Vec3 relative =
+                    motion.velocity - arm * motion.angularVelocity.cross(n) - wallVelocity;
+                const Vec3 tangential = relative - n * n.dot(relative);
+                const Real meanSpin = 0.5 * n.dot(motion.angularVelocity);
+                ShearHistory history =
+                    source[j] >= 0 ? previous[std::size_t(source[j])].history : ShearHistory{};
+                rotateShearForce(history.shearForce, n, meanSpin * dt);
+                const ContactResponse r =
+                    hertzMindlin(n, overlap, g.radius, tangential * dt, pair, history);
+                m_meshContacts.appendContact(
+                    group, MeshWallContact{n, contact.barycentric, r.force, history,
+                                           ContactOutput{r.normalForce, r.sliding, overlap},
+                                           contact.triangle});
+                load.force += r.force;
+                load.torque -= arm * n.cross(r.force);
+            }
+            m_meshContacts.closeGroup(group, load);
+        }
+    });
+}
+
+void Simulation::reduceMeshForces() {
+    for (MeshWall& wall : m_meshes) {
+        std::fill(wall.vertexForces.begin(), wall.vertexForces.end(), Vec3::Zero());
+        wall.force.setZero();
+    }
+    // Serial, in group order: few contacts (the membrane's), and a fixed order of additions.
+    for (std::int32_t group = 0; group < m_meshContacts.groupCount(); ++group) {
+        MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+        for (const MeshWallContact& c : m_meshContacts.contacts(group)) {
+            const auto& tri = wall.mesh.triangles[std::size_t(c.triangle)];
+            for (int k = 0; k < 3; ++k)
+                wall.vertexForces[std::size_t(tri[k])] -= c.barycentric[k] * c.force;
+            wall.force -= c.force;
+        }
+    }
+}
+
+void Simulation::moveMeshWalls() {
+    const Real dt = m_dt;
+    for (MeshWall& wall : m_meshes) {
+        std::vector<Vec3>& x = wall.mesh.vertices;
+        Real largest2 = 0;
+        for (std::size_t v = 0; v < x.size(); ++v) {
+            x[v] += wall.vertexVelocities[v] * dt;
+            largest2 = std::max(largest2, (x[v] - wall.verticesAtBuild[v]).squaredNorm());
+        }
+        wall.displacementSinceBuild = std::sqrt(largest2);
+    }
+}
+
+Real Simulation::maxMeshDisplacementSinceBuild() const {
+    // Every point of a triangle is a barycentric combination of its corners, so it has moved
+    // by at most the largest corner displacement: a sphere and a mesh close their gap by at
+    // most (sphere displacement) + this.
+    Real largest = 0;
+    for (const MeshWall& wall : m_meshes)
+        largest = std::max(largest, wall.displacementSinceBuild);
+    return largest;
+}
+
+void Simulation::addMeshContactStiffness(std::vector<Real>& stiffness,
+                                         std::vector<Real>& rotational) const {
+    // As for a plane contact in criticalTimeStep(): k_n + k_s = (2E* + 8G*)√(rδ) at the
+    // contact point, on the sphere's body only (the mesh has no mass).
+    for (std::int32_t group = 0; group < m_meshContacts.groupCount(); ++group) {
+        const SphereId s = m_meshContacts.sphere(group);
+        const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+        const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+        const PairParams& pair = pairParams(wall.material, m_spheres.material[std::size_t(s)]);
+        const BodyId b = m_spheres.body[std::size_t(s)];
+        for (const MeshWallContact& c : m_meshContacts.contacts(group)) {
+            const Real overlap = c.output.overlap;
+            const Real k = (2 * pair.eStar + 8 * pair.gStar) * std::sqrt(g.radius * overlap);
+            const Vec3 point = g.position - c.normal * (g.radius - 0.5 * overlap);
+            stiffness[std::size_t(b)] += k;
+            rotational[std::size_t(b)] += k * (point - m_bodies.position[b]).squaredNorm();
+        }
+    }
+}
+
+} // namespace abrade
