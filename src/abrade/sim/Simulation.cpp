@@ -234,7 +234,8 @@ SimulationStats Simulation::stats() const {
     };
     count(m_sphereContacts, s.sphereContacts);
     count(m_wallContacts, s.wallContacts);
-    m_meshContacts.countTouching(s.wallContacts, contactForceSum); // mesh contacts are wall contacts
+    // Mesh contacts count as wall contacts.
+    m_meshContacts.countTouching(s.wallContacts, contactForceSum);
     const std::size_t contacts = s.sphereContacts + s.wallContacts;
     Real unbalancedSum = 0;
     std::size_t freeBodies = 0;
