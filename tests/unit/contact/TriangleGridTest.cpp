@@ -1,0 +1,98 @@
+// The triangle grid of the mesh broad phase returns exactly the triangles whose bounding
+// sphere comes within reach of the query point, each once, on meshes of very different
+// shapes: the paper's membrane, an irregular disc, a box and a single far-flung triangle.
+
+#include "abrade/contact/TriangleGrid.hpp"
+
+#include "CylinderMesh.hpp"
+#include "MeshFixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace abrade {
+namespace {
+
+struct NamedMesh {
+    std::string name;
+    TriangleMesh mesh;
+};
+
+std::vector<NamedMesh> meshes() {
+    TriangleMesh apart;
+    apart.vertices = {Vec3(0, 0, 0), Vec3(1e-3, 0, 0),  Vec3(0, 1e-3, 0),
+                      Vec3(5, 5, 5), Vec3(5, 5.002, 5), Vec3(5.001, 5, 5)};
+    apart.triangles = {{0, 1, 2}, {3, 4, 5}};
+    return {{"membrane", test::cylinderMesh(0.15, 0.45, 48, 45)},
+            {"ring patch", test::transformed(test::ringPatch(0.01, 7), test::genericRotation(),
+                                             Vec3(0.3, -0.2, 0.1))},
+            {"box", test::boxMesh(Vec3(-0.1, -0.2, -0.05), Vec3(0.2, 0.1, 0.3))},
+            {"two triangles far apart", apart}};
+}
+
+TEST(TriangleGrid, BoundingSpheresHoldTheirTriangles) {
+    for (const NamedMesh& m : meshes()) {
+        TriangleGrid grid;
+        grid.build(m.mesh);
+        for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t) {
+            const std::int32_t id = std::int32_t(t);
+            for (const std::int32_t v : m.mesh.triangles[t])
+                EXPECT_LE((m.mesh.vertices[std::size_t(v)] - grid.boundCentre(id)).norm(),
+                          grid.boundRadius(id) * (1 + 1e-15))
+                    << m.name << " triangle " << t;
+        }
+    }
+}
+
+TEST(TriangleGrid, QueryReturnsExactlyTheTrianglesWhoseBoundingSphereIsWithinReach) {
+    std::mt19937_64 random(314);
+    std::size_t totalFound = 0;
+    for (const NamedMesh& m : meshes()) {
+        TriangleGrid grid;
+        grid.build(m.mesh);
+        Vec3 lo = m.mesh.vertices[0], hi = lo;
+        for (const Vec3& x : m.mesh.vertices) {
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+        const Vec3 size = hi - lo;
+        std::uniform_real_distribution<Real> unit(-0.2, 1.2); // also outside the mesh's box
+        std::uniform_real_distribution<Real> reachOf(0, 0.1 * size.norm());
+        std::vector<std::int32_t> found;
+        for (int q = 0; q < 2000; ++q) {
+            const Vec3 centre =
+                lo + Vec3(unit(random), unit(random), unit(random)).cwiseProduct(size);
+            const Real reach = reachOf(random);
+            found.clear();
+            grid.query(centre, reach, found);
+            std::vector<std::int32_t> sorted = found;
+            std::sort(sorted.begin(), sorted.end());
+            EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end())
+                << m.name << ": a triangle reported twice";
+            std::vector<std::int32_t> expected;
+            for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t) {
+                const std::int32_t id = std::int32_t(t);
+                const Real r = reach + grid.boundRadius(id);
+                if ((grid.boundCentre(id) - centre).squaredNorm() < r * r) expected.push_back(id);
+            }
+            ASSERT_EQ(sorted, expected) << m.name << ", query " << q;
+            totalFound += found.size();
+        }
+    }
+    EXPECT_GT(totalFound, 10000u); // the queries did hit triangles
+}
+
+TEST(TriangleGrid, EmptyMeshFindsNothing) {
+    TriangleGrid grid;
+    grid.build(TriangleMesh{});
+    std::vector<std::int32_t> found;
+    grid.query(Vec3::Zero(), 1.0, found);
+    EXPECT_TRUE(found.empty());
+}
+
+} // namespace
+} // namespace abrade

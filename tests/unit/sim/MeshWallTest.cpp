@@ -1,0 +1,223 @@
+// Mesh walls in the Simulation: input checks, the broad phase against a brute-force search
+// on the paper's 4320-triangle membrane, the Verlet test for moving vertices, and mesh
+// contacts in the statistics and the time-step estimate.
+
+#include "abrade/contact/ClosestPointOnTriangle.hpp"
+#include "abrade/core/Error.hpp"
+#include "abrade/sim/Simulation.hpp"
+
+#include "../contact/CylinderMesh.hpp"
+#include "../contact/MeshFixtures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace abrade {
+namespace {
+
+const Material kGranite{"granite", 28e9, 0.25, 0.5, 2650, false};
+constexpr Real kRadius = 10e-3;
+
+SimulationSettings fixedStep() {
+    SimulationSettings s;
+    s.fixedTimeStep = 1e-6;
+    return s;
+}
+
+TEST(MeshWall, AddMeshAndVertexVelocitiesRejectBadInput) {
+    Simulation sim(fixedStep());
+    const MaterialId granite = sim.addMaterial(kGranite);
+    const TriangleMesh patch = test::flatGrid(0, 2, 0, 2, 0.01);
+    EXPECT_THROW(sim.addMesh(patch, 1), std::invalid_argument);
+    EXPECT_THROW(sim.addMesh(TriangleMesh{{Vec3::Zero()}, {}}, granite), std::invalid_argument);
+    TriangleMesh badIndex = patch;
+    badIndex.triangles[0][2] = 99;
+    EXPECT_THROW(sim.addMesh(badIndex, granite), InputError);
+    TriangleMesh notFinite = patch;
+    notFinite.vertices[3].x() = std::numeric_limits<Real>::quiet_NaN();
+    EXPECT_THROW(sim.addMesh(notFinite, granite), std::invalid_argument);
+
+    const MeshId id = sim.addMesh(patch, granite);
+    EXPECT_EQ(id, 0);
+    EXPECT_EQ(sim.meshVertices(id).size(), patch.vertices.size());
+    const std::vector<Vec3> tooFew(patch.vertices.size() - 1, Vec3::Zero());
+    EXPECT_THROW(sim.setMeshVertexVelocities(id, tooFew), std::invalid_argument);
+    EXPECT_THROW(sim.meshVertices(1), std::out_of_range);
+}
+
+TEST(MeshWall, VerticesMoveWithTheirOwnVelocities) {
+    Simulation sim(fixedStep());
+    const MaterialId granite = sim.addMaterial(kGranite);
+    const TriangleMesh patch = test::flatGrid(0, 3, 0, 3, 0.01);
+    sim.addMesh(patch, granite);
+    std::vector<Vec3> velocities;
+    for (std::size_t v = 0; v < patch.vertices.size(); ++v)
+        velocities.emplace_back(0.1 * Real(v), -0.2, 0.05 * std::sin(Real(v)));
+    sim.setMeshVertexVelocities(0, velocities);
+    constexpr int kSteps = 100;
+    sim.run(kSteps);
+    for (std::size_t v = 0; v < patch.vertices.size(); ++v) {
+        const Vec3 expected = patch.vertices[v] + kSteps * 1e-6 * velocities[v];
+        // One rounding of a coordinate below 0.05 m per step.
+        const Real roundoff = kSteps * std::numeric_limits<Real>::epsilon() * 0.05;
+        EXPECT_LT((sim.meshVertices(0)[v] - expected).norm(), roundoff) << "vertex " << v;
+    }
+    EXPECT_EQ(sim.meshes()[0].vertexVelocities, velocities);
+}
+
+// Spheres of lone bodies and of 7-sphere clumps scattered in a shell along the inside of the
+// membrane (radius 0.15 m, 4320 triangles), some overlapping it, some beyond the skin.
+TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
+    SimulationSettings settings = fixedStep();
+    settings.skin = 2e-3;
+    Simulation sim(settings);
+    const MaterialId granite = sim.addMaterial(kGranite);
+    const TriangleMesh membrane = test::cylinderMesh(0.15, 0.45, 48, 45);
+    ASSERT_EQ(membrane.triangles.size(), 4320u);
+    sim.addMesh(membrane, granite);
+    std::mt19937_64 random(99);
+    std::uniform_real_distribution<Real> unit(0, 1);
+    auto shellPoint = [&](Real inner, Real outer) {
+        const Real angle = 2 * std::numbers::pi * unit(random);
+        const Real radius = inner + (outer - inner) * unit(random);
+        return Vec3(radius * std::cos(angle), radius * std::sin(angle), 0.45 * unit(random));
+    };
+    for (int i = 0; i < 300; ++i)
+        sim.addSphere(shellPoint(0.135, 0.152), 3e-3 + 5e-3 * unit(random), granite);
+    for (int i = 0; i < 100; ++i) {
+        BodyDescription d;
+        const Real r = 4e-3;
+        d.members = {{Vec3::Zero(), r}};
+        for (int k = 0; k < 3; ++k) {
+            d.members.push_back({6e-3 * Vec3::Unit(k), r});
+            d.members.push_back({-6e-3 * Vec3::Unit(k), r});
+        }
+        d.mass = 1e-3;
+        d.principalInertia = Vec3::Constant(1e-8);
+        d.position = shellPoint(0.13, 0.148);
+        d.orientation = Quat(unit(random), unit(random), unit(random), unit(random));
+        d.material = granite;
+        sim.addBody(d);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    sim.timeStep(); // prepares: the first contact-list build
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    const SphereStore& spheres = sim.spheres();
+    const MeshContactList& list = sim.meshContacts();
+    std::size_t candidates = 0, spheresWithCandidates = 0;
+    for (std::size_t s = 0; s < spheres.size(); ++s) {
+        const SphereGeometry& g = spheres.geometry[s];
+        std::vector<std::int32_t> expected;
+        for (std::size_t t = 0; t < membrane.triangles.size(); ++t) {
+            const auto& tri = membrane.triangles[t];
+            const TriangleClosestPoint p = closestPointOnTriangle(
+                g.position, membrane.vertices[std::size_t(tri[0])],
+                membrane.vertices[std::size_t(tri[1])], membrane.vertices[std::size_t(tri[2])]);
+            if ((g.position - p.point).norm() < g.radius + settings.skin)
+                expected.push_back(std::int32_t(t));
+        }
+        std::vector<std::int32_t> found;
+        const SphereId id = SphereId(s);
+        ASSERT_LE(list.endGroup(id) - list.firstGroup(id), 1); // one mesh: at most one group
+        for (std::int32_t group = list.firstGroup(id); group < list.endGroup(id); ++group)
+            found.assign(list.candidates(group).begin(), list.candidates(group).end());
+        ASSERT_EQ(found, expected) << "sphere " << s;
+        candidates += found.size();
+        spheresWithCandidates += !found.empty();
+    }
+    EXPECT_GT(spheresWithCandidates, 200u);
+    EXPECT_GT(candidates, 1000u);
+    std::printf("membrane broad phase: %zu of %zu spheres near the membrane, %zu candidate "
+                "triangles, all equal to the brute-force search; first build %.1f ms\n",
+                spheresWithCandidates, spheres.size(), candidates, seconds * 1e3);
+}
+
+// A sphere held still while a wall approaches it from 5 skins away at 1 m/s and presses
+// 0.1 mm into it: the sphere never moves, so only the wall's own motion can trigger the
+// rebuilds that let the contact appear. Patch and plane must give the same force at every
+// step.
+TEST(MeshWall, AMovingMeshTriggersRebuildsLikeAMovingPlane) {
+    constexpr Real kSpeed = 1;
+    constexpr int kSteps = 5100;
+    Simulation withPlane(fixedStep()), withPatch(fixedStep());
+    const Vec3 centre(3e-3, 2e-3, kRadius + 5e-3); // 5 mm = 5 skins above z = 0
+    const TriangleMesh patch = test::flatGrid(-4, 4, -4, 4, 8e-3);
+    for (Simulation* sim : {&withPlane, &withPatch}) {
+        const MaterialId granite = sim->addMaterial(kGranite);
+        if (sim == &withPlane) {
+            sim->addPlane(Vec3::Zero(), Vec3::UnitZ(), granite);
+            sim->setPlaneVelocity(0, Vec3(0, 0, kSpeed));
+        } else {
+            sim->addMesh(patch, granite);
+            sim->setMeshVertexVelocities(
+                0, std::vector<Vec3>(patch.vertices.size(), Vec3(0, 0, kSpeed)));
+        }
+        const BodyId b = sim->addSphere(centre, kRadius, granite);
+        sim->setMotion(b, Motion::Prescribed, Vec3::Zero());
+    }
+    Real worst = 0, largest = 0;
+    int firstTouch = -1;
+    for (int i = 0; i < kSteps; ++i) {
+        withPlane.step();
+        withPatch.step();
+        const Vec3& fPlane = withPlane.bodies().contactForce[0];
+        const Vec3& fPatch = withPatch.bodies().contactForce[0];
+        if (firstTouch < 0 && fPatch.norm() > 0) firstTouch = i;
+        worst = std::max(worst, (fPatch - fPlane).norm());
+        largest = std::max(largest, fPlane.norm());
+    }
+    ASSERT_GT(largest, 0);
+    // The wall reaches the sphere after 5 mm at 1 µm per step.
+    EXPECT_NEAR(firstTouch, 5000, 1);
+    EXPECT_GE(withPatch.buildCount(), 5);
+    EXPECT_LT(worst, 1e-9 * largest);
+    std::printf("approaching mesh: %lld builds, max |F_patch - F_plane| / max F = %.2e\n",
+                static_cast<long long>(withPatch.buildCount()), worst / largest);
+}
+
+// A free sphere resting with overlap 20 µm on a patch or on a plane: one wall contact in
+// both, the same unbalanced-force figures, and the same critical time step, which the
+// contact makes smaller than the sphere alone gives (rotationally, √(I/K_rot) < Rayleigh).
+TEST(MeshWall, MeshContactsCountAsWallContactsInStatsAndTimeStep) {
+    const Vec3 centre(3e-3, 2e-3, kRadius - 2e-5);
+    const TriangleMesh patch = test::flatGrid(-4, 4, -4, 4, 8e-3);
+    SimulationStats stats[2];
+    Real critical[2];
+    for (int k = 0; k < 2; ++k) {
+        Simulation sim(fixedStep());
+        const MaterialId granite = sim.addMaterial(kGranite);
+        if (k == 0)
+            sim.addPlane(Vec3::Zero(), Vec3::UnitZ(), granite);
+        else
+            sim.addMesh(patch, granite);
+        sim.addSphere(centre, kRadius, granite, Vec3(0.01, 0, 0));
+        sim.step();
+        stats[k] = sim.stats();
+        critical[k] = sim.criticalTimeStep();
+    }
+    Simulation alone(fixedStep());
+    alone.addSphere(centre, kRadius, alone.addMaterial(kGranite));
+    const Real rayleigh = alone.criticalTimeStep();
+    EXPECT_EQ(stats[1].wallContacts, 1u);
+    EXPECT_EQ(stats[0].wallContacts, stats[1].wallContacts);
+    EXPECT_EQ(stats[1].sphereContacts, 0u);
+    EXPECT_GT(stats[1].meanUnbalancedRatio, 0.5);
+    EXPECT_NEAR(stats[1].meanUnbalancedRatio, stats[0].meanUnbalancedRatio,
+                1e-9 * stats[0].meanUnbalancedRatio);
+    EXPECT_NEAR(critical[1], critical[0], 1e-9 * critical[0]);
+    EXPECT_LT(critical[1], 0.9 * rayleigh);
+}
+
+} // namespace
+} // namespace abrade
