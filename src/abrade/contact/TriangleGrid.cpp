@@ -16,6 +16,7 @@ void TriangleGrid::build(const TriangleMesh& mesh) {
     const std::size_t n = mesh.triangles.size();
     m_centres.resize(n);
     m_radii.resize(n);
+    m_normals.resize(n);
     m_maxRadius = 0;
     for (std::size_t t = 0; t < n; ++t) {
         const auto& tri = mesh.triangles[t];
@@ -25,6 +26,9 @@ void TriangleGrid::build(const TriangleMesh& mesh) {
         const Vec3 centre = (a + b + c) / 3;
         const Real radius = std::sqrt(std::max(
             {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
+        const Vec3 cross = triangleCross(a, b, c);
+        const Real area2 = cross.norm();
+        m_normals[t] = area2 > 0 ? Vec3(cross / area2) : Vec3::Zero();
         m_centres[t] = centre;
         m_radii[t] = radius;
         m_maxRadius = std::max(m_maxRadius, radius);

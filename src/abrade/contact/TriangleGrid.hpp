@@ -4,6 +4,7 @@
 #include "abrade/core/Types.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -28,12 +29,18 @@ public:
     const Vec3& boundCentre(std::int32_t t) const { return m_centres[std::size_t(t)]; }
     /// Radius of the bounding sphere of triangle t, m.
     Real boundRadius(std::int32_t t) const { return m_radii[std::size_t(t)]; }
+    /// Distance from x to the plane of triangle t, m: a lower bound of the distance to the
+    /// triangle, cheaper than the closest point (0 for a degenerate triangle).
+    Real planeDistance(std::int32_t t, const Vec3& x) const {
+        return std::abs(m_normals[std::size_t(t)].dot(x - m_centres[std::size_t(t)]));
+    }
 
 private:
     std::int32_t cellOf(Real x, int axis) const;
 
     std::vector<Vec3> m_centres;
     std::vector<Real> m_radii;
+    std::vector<Vec3> m_normals; ///< unit normals (zero for a degenerate triangle)
     Real m_maxRadius = 0;
     Vec3 m_lo = Vec3::Zero(), m_hi = Vec3::Zero(); ///< box of the bounding-sphere centres
     Real m_inverseCell = 0;

@@ -60,7 +60,7 @@ void Simulation::buildMeshContacts() {
         grid.build(mesh);
         // Every sphere whose surface comes within the skin of a triangle: first the
         // triangles near the body's bounding sphere, then for each member the triangles near
-        // it by bounding sphere, then the exact distance to the triangle.
+        // it by bounding sphere and by distance to their plane, then the exact distance.
         parallelFor(threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
             const std::size_t thread = std::size_t(omp_get_thread_num());
             std::vector<std::int32_t>& triangles = near[thread];
@@ -73,7 +73,9 @@ void Simulation::buildMeshContacts() {
                 const Real reach = g.radius + skin;
                 for (const std::int32_t t : triangles) {
                     const Real bound = reach + grid.boundRadius(t);
-                    if ((g.position - grid.boundCentre(t)).squaredNorm() >= bound * bound) continue;
+                    if ((g.position - grid.boundCentre(t)).squaredNorm() >= bound * bound ||
+                        grid.planeDistance(t, g.position) >= reach)
+                        continue;
                     const auto& tri = mesh.triangles[std::size_t(t)];
                     const TriangleClosestPoint closest = closestPointOnTriangle(
                         g.position, mesh.vertices[std::size_t(tri[0])],
