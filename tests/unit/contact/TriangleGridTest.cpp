@@ -4,6 +4,8 @@
 
 #include "abrade/contact/TriangleGrid.hpp"
 
+#include "abrade/contact/ClosestPointOnTriangle.hpp"
+
 #include "CylinderMesh.hpp"
 #include "MeshFixtures.hpp"
 
@@ -84,6 +86,38 @@ TEST(TriangleGrid, QueryReturnsExactlyTheTrianglesWhoseBoundingSphereIsWithinRea
         }
     }
     EXPECT_GT(totalFound, 10000u); // the queries did hit triangles
+}
+
+TEST(TriangleGrid, PlaneDistanceIsALowerBoundOfTheTriangleDistance) {
+    std::mt19937_64 random(2718);
+    std::uniform_real_distribution<Real> unit(-1, 1);
+    int equal = 0;
+    for (const NamedMesh& m : meshes()) {
+        TriangleGrid grid;
+        grid.build(m.mesh);
+        for (std::size_t t = 0; t < m.mesh.triangles.size(); t += 7) {
+            const auto& tri = m.mesh.triangles[t];
+            const Vec3& a = m.mesh.vertices[std::size_t(tri[0])];
+            const Vec3& b = m.mesh.vertices[std::size_t(tri[1])];
+            const Vec3& c = m.mesh.vertices[std::size_t(tri[2])];
+            const std::int32_t id = std::int32_t(t);
+            for (int q = 0; q < 20; ++q) {
+                const Vec3 x =
+                    grid.boundCentre(id) +
+                    2 * grid.boundRadius(id) * Vec3(unit(random), unit(random), unit(random));
+                const TriangleClosestPoint p = closestPointOnTriangle(x, a, b, c);
+                const Real distance = (x - p.point).norm();
+                EXPECT_LE(grid.planeDistance(id, x), distance * (1 + 1e-12) + 1e-15)
+                    << m.name << " triangle " << t;
+                // Over the face the two are the same.
+                if (p.region == TriangleRegion::Face) {
+                    EXPECT_NEAR(grid.planeDistance(id, x), distance, 1e-12 * (1 + distance));
+                    ++equal;
+                }
+            }
+        }
+    }
+    EXPECT_GT(equal, 100);
 }
 
 TEST(TriangleGrid, EmptyMeshFindsNothing) {
