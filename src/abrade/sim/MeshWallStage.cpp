@@ -106,6 +106,7 @@ void Simulation::computeMeshContactForces() {
     using Accumulator = MeshContactList::Accumulator;
     const Real dt = m_dt;
     m_meshContacts.beginStep();
+    if (m_meshContacts.chunkCount() == 0) return; // no parallel region for nothing
     parallelFor(m_settings.threads, m_meshContacts.chunkCount(), [&](std::int64_t c) {
         const std::int32_t chunk = std::int32_t(c);
         std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
