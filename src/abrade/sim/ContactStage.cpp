@@ -212,6 +212,8 @@ void Simulation::computeContactForces() {
                      pairParams(w.material, material[s]), dt, wallHistory[k], wallOutput[k]);
         wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
     });
+
+    computeMeshContactForces();
 }
 
 void Simulation::reduceForces() {
@@ -230,6 +232,7 @@ void Simulation::reduceForces() {
                 acc.force += wallLoads[k].force;
                 acc.torque += wallLoads[k].torque;
             }
+            m_meshContacts.addSphereLoads(s, acc);
             force += acc.force;
             torque += acc.torque + (m_spheres.geometry[s].position - centre).cross(acc.force);
         }
@@ -242,6 +245,7 @@ void Simulation::reduceForces() {
         w.force.setZero();
     for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
         m_planes[keySecond(m_wallContacts.keys[k])].force -= wallLoads[k].force;
+    reduceMeshForces();
 }
 
 } // namespace abrade

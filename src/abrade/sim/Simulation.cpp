@@ -138,6 +138,16 @@ Real Simulation::timeStep() {
     return m_dt;
 }
 
+void Simulation::addContactStiffness(std::vector<Real>& stiffness, std::vector<Real>& rotational,
+                                     SphereId sphere, Real contactRadius, const PairParams& pair,
+                                     const Vec3& point, const Vec3& normal) const {
+    const BodyId b = m_spheres.body[sphere];
+    const Real kn = 2 * pair.eStar * contactRadius, ks = 8 * pair.gStar * contactRadius;
+    const Vec3 arm = point - m_bodies.position[b];
+    stiffness[b] += kn + ks;
+    rotational[b] += ks * arm.squaredNorm() + kn * arm.cross(normal).squaredNorm();
+}
+
 Real Simulation::criticalTimeStep() const {
     Real critical = std::numeric_limits<Real>::infinity();
     for (std::size_t s = 0; s < m_spheres.size(); ++s) {
@@ -153,11 +163,7 @@ Real Simulation::criticalTimeStep() const {
     std::vector<Real> stiffness(m_bodies.size(), 0), rotational(m_bodies.size(), 0);
     auto add = [&](SphereId sphere, Real contactRadius, const PairParams& pair, const Vec3& point,
                    const Vec3& normal) {
-        const BodyId b = m_spheres.body[sphere];
-        const Real kn = 2 * pair.eStar * contactRadius, ks = 8 * pair.gStar * contactRadius;
-        const Vec3 arm = point - m_bodies.position[b];
-        stiffness[b] += kn + ks;
-        rotational[b] += ks * arm.squaredNorm() + kn * arm.cross(normal).squaredNorm();
+        addContactStiffness(stiffness, rotational, sphere, contactRadius, pair, point, normal);
     };
     for (std::size_t k = 0; k < m_sphereContacts.size(); ++k) {
         const Real overlap = m_sphereContacts.output[k].overlap;
@@ -182,6 +188,7 @@ Real Simulation::criticalTimeStep() const {
         add(s, std::sqrt(g.radius * overlap), pairParams(w.material, m_spheres.material[s]),
             g.position - w.normal * (g.radius - 0.5 * overlap), w.normal);
     }
+    addMeshContactStiffness(stiffness, rotational);
     for (std::size_t b = 0; b < m_bodies.size(); ++b) {
         if (m_bodies.motion[b] != Motion::Free) continue;
         if (stiffness[b] > 0)
@@ -198,6 +205,7 @@ void Simulation::step() {
     computeContactForces();
     reduceForces();
     integrateBodies();
+    moveMeshWalls();
     updateMemberSpheres();
     rebuildContactsIfNeeded();
     m_time += m_dt;
@@ -235,6 +243,8 @@ SimulationStats Simulation::stats() const {
     };
     count(m_sphereContacts, s.sphereContacts);
     count(m_wallContacts, s.wallContacts);
+    // Mesh contacts count as wall contacts.
+    m_meshContacts.countTouching(s.wallContacts, contactForceSum);
     const std::size_t contacts = s.sphereContacts + s.wallContacts;
     Real unbalancedSum = 0;
     std::size_t freeBodies = 0;
