@@ -11,10 +11,14 @@ void registerBenchCommand(CLI::App& app);
 /// `abrade run`: runs an experiment file (RunCommand.cpp).
 void registerRunCommand(CLI::App& app);
 
+/// `abrade shape`: generates a synthetic ballast stone (ShapeCommand.cpp).
+void registerShapeCommand(CLI::App& app);
+
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
     registerRunCommand(app);
     registerBenchCommand(app);
+    registerShapeCommand(app);
 }
 
 } // namespace abrade::app

@@ -29,3 +29,7 @@ add_test(NAME cli_good_tiny
          COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
                  -DINPUT=${ABRADE_CLI_DIR}/good/tiny.toml -DOUT=${ABRADE_CLI_OUT}/good_tiny
                  -P ${ABRADE_CLI_DIR}/expect_success.cmake)
+
+add_test(NAME cli_shape_stl
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DOUT=${ABRADE_CLI_OUT}/shape
+                 -P ${ABRADE_CLI_DIR}/expect_shape.cmake)
