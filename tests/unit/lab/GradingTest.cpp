@@ -6,6 +6,7 @@
 
 #include "abrade/core/Error.hpp"
 
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -88,8 +89,8 @@ TEST_P(GradingDraw, MeetsEverySieveAndFollowsTheTarget) {
             worst = std::max(worst, std::abs(s.passing - target.passing[k]));
         }
         EXPECT_LT(worst, bound) << "seed " << seed;
-        RecordProperty("worstDeviationSeed" + std::to_string(seed), std::to_string(worst));
-        RecordProperty("boundSeed" + std::to_string(seed), std::to_string(bound));
+        RecordProperty("worstDeviationSeed" + std::to_string(seed), fmt::format("{:.3e}", worst));
+        RecordProperty("boundSeed" + std::to_string(seed), fmt::format("{:.3e}", bound));
     }
 }
 

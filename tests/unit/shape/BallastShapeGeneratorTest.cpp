@@ -10,6 +10,7 @@
 #include "abrade/core/Error.hpp"
 #include "abrade/shape/ParticleShape.hpp"
 
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -103,7 +104,7 @@ TEST(BallastShapeGenerator, ConvexWithoutIrregularityChippedWithIt) {
     EXPECT_EQ(test::closedOrientedDefect(chipped), "");
     // Chips several percent deep: vertices well outside the planes of chipped triangles.
     EXPECT_GT(convexityDefect(chipped), 5e-3);
-    RecordProperty("convexityDefect", std::to_string(convexityDefect(chipped)));
+    RecordProperty("convexityDefect", fmt::format("{:.3e}", convexityDefect(chipped)));
 }
 
 TEST(BallastShapeGenerator, TwentySeedsMeetEn13450ShapeLimits) {
@@ -126,9 +127,9 @@ TEST(BallastShapeGenerator, TwentySeedsMeetEn13450ShapeLimits) {
         worstThicknessRatio = std::min(worstThicknessRatio, m.feretThickness / m.sieveSize);
         smallestSieveRatio = std::min(smallestSieveRatio, m.sieveSize / m.width);
     }
-    RecordProperty("smallestSieveOverWidth", std::to_string(smallestSieveRatio));
-    RecordProperty("largestLoverE", std::to_string(worstShapeRatio));
-    RecordProperty("smallestEoverSieve", std::to_string(worstThicknessRatio));
+    RecordProperty("smallestSieveOverWidth", fmt::format("{:.3e}", smallestSieveRatio));
+    RecordProperty("largestLoverE", fmt::format("{:.3e}", worstShapeRatio));
+    RecordProperty("smallestEoverSieve", fmt::format("{:.3e}", worstThicknessRatio));
 }
 
 TEST(BallastShapeGenerator, RejectsOutOfRangeParameters) {

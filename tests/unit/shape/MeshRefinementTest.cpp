@@ -8,11 +8,13 @@
 
 #include "abrade/core/Error.hpp"
 
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace abrade {
 namespace {
@@ -58,7 +60,8 @@ TEST(MeshRefinement, BoxStaysTheSameClosedSolid) {
     }
     EXPECT_GE(smallestAngle(mesh), 0.5 * smallestAngle(box) - 1e-12);
     EXPECT_LT(longestEdge(mesh), 0.12 * longestEdge(box));
-    RecordProperty("smallestAngleDeg", std::to_string(smallestAngle(mesh) * 180 / 3.14159265));
+    RecordProperty("smallestAngleDeg",
+                   fmt::format("{:.2f}", smallestAngle(mesh) * 180 / std::numbers::pi));
 }
 
 TEST(MeshRefinement, DeterministicAndNoOpBelowTheCount) {

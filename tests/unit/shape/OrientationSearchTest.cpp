@@ -10,6 +10,7 @@
 
 #include "abrade/core/Error.hpp"
 
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,13 +49,13 @@ TEST_P(BoxWidths, GreatestLeastAndSieveAreExact) {
     const DirectionalWidth least = leastWidth(set);
     EXPECT_GE(least.width, s.z() * (1 - 1e-14));
     EXPECT_LE(least.width, s.z() * (1 + kSearchTolerance));
-    RecordProperty("leastWidthError", std::to_string(least.width / s.z() - 1));
+    RecordProperty("leastWidthError", fmt::format("{:.3e}", least.width / s.z() - 1));
 
     const SquareAperture a = smallestSquareAperture(set);
     const Real exact = boxSieveSize(s.y(), s.z());
     EXPECT_GE(a.side, exact * (1 - 1e-14));
     EXPECT_LE(a.side, exact * (1 + kSearchTolerance)) << "exact " << exact;
-    RecordProperty("sieveError", std::to_string(a.side / exact - 1));
+    RecordProperty("sieveError", fmt::format("{:.3e}", a.side / exact - 1));
     // The reported orientation is a real one: orthonormal, and the widths along its edges are
     // what the side says.
     EXPECT_NEAR(a.edge1.dot(a.edge2), 0.0, 1e-12);
@@ -110,7 +111,7 @@ TEST(OrientationSearch, RegularTetrahedronIsThinnestBetweenOppositeEdges) {
     const Real least = leastWidth(set).width;
     EXPECT_GE(least, exact * (1 - 1e-14));
     EXPECT_LE(least, exact * (1 + kSearchTolerance));
-    RecordProperty("leastWidthError", std::to_string(least / exact - 1));
+    RecordProperty("leastWidthError", fmt::format("{:.3e}", least / exact - 1));
 }
 
 TEST(OrientationSearch, EllipsoidWithinItsInscribedBracket) {
@@ -129,7 +130,7 @@ TEST(OrientationSearch, EllipsoidWithinItsInscribedBracket) {
     const auto expectBracketed = [&](Real value, Real exact, const char* what) {
         EXPECT_GE(value, rho * exact * (1 - 1e-12)) << what;
         EXPECT_LE(value, exact * (1 + kSearchTolerance)) << what;
-        RecordProperty(what, std::to_string(value / exact - 1));
+        RecordProperty(what, fmt::format("{:.3e}", value / exact - 1));
     };
     expectBracketed(greatestWidth(set).width, 2 * semi.x(), "greatest");
     expectBracketed(leastWidth(set).width, 2 * semi.z(), "least");
