@@ -52,23 +52,24 @@ void measureWidths(const SupportSet& set, const OrientationSearchOptions& search
     m.sieveSize = m.passage.side;
 }
 
-// Mass-weighted share (%) of the tested particles for which `counts` holds.
-template <class Predicate>
+// Mass-weighted share (%) of the particles that `tested` admits (by sieve size, m) for
+// which `counts` holds.
+template <class Tested, class Predicate>
 Real massPercent(const ShapeMeasures& unit, std::span<const Real> scales, const char* what,
-                 const Predicate& counts) {
-    Real tested = 0, flagged = 0;
+                 const char* range, const Tested& tested, const Predicate& counts) {
+    Real testedMass = 0, flagged = 0;
     for (const Real s : scales) {
-        if (!flakinessFraction(s * unit.sieveSize)) continue;
+        if (!tested(s * unit.sieveSize)) continue;
         const Real mass = s * s * s;
-        tested += mass;
+        testedMass += mass;
         if (counts(s)) flagged += mass;
     }
-    if (!(tested > 0)) {
-        throw InputError(fmt::format("{}: none of the {} particles has a sieve size within "
-                                     "4–100 mm; expected at least one to test",
-                                     what, scales.size()));
+    if (!(testedMass > 0)) {
+        throw InputError(fmt::format("{}: none of the {} particles has a sieve size within {}; "
+                                     "expected at least one to test",
+                                     what, scales.size(), range));
     }
-    return 100.0 * flagged / tested;
+    return 100.0 * flagged / testedMass;
 }
 
 } // namespace
@@ -157,12 +158,18 @@ bool isFlaky(const ShapeMeasures& unit, Real scale) {
 }
 
 Real flakinessIndex(const ShapeMeasures& unit, std::span<const Real> scales) {
-    return massPercent(unit, scales, "flakiness index", [&](Real s) { return isFlaky(unit, s); });
+    return massPercent(
+        unit, scales, "flakiness index", "4–100 mm",
+        [](Real a) { return flakinessFraction(a).has_value(); },
+        [&](Real s) { return isFlaky(unit, s); });
 }
 
 Real shapeIndex(const ShapeMeasures& unit, std::span<const Real> scales) {
     const bool nonCubical = isNonCubical(unit);
-    return massPercent(unit, scales, "shape index", [&](Real) { return nonCubical; });
+    // EN 933-4:2008 applies to fractions d/D with d ≥ 4 mm and D ≤ 63 mm.
+    return massPercent(
+        unit, scales, "shape index", "4–63 mm", [](Real a) { return a >= 4e-3 && a <= 63e-3; },
+        [&](Real) { return nonCubical; });
 }
 
 } // namespace abrade

@@ -111,8 +111,9 @@ bool isFlaky(const ShapeMeasures& unit, Real scale);
 Real flakinessIndex(const ShapeMeasures& unit, std::span<const Real> scales);
 
 /// EN 933-4 shape index SI, % by mass: the mass of non-cubical particles (L/E > 3) over the
-/// mass of the particles tested (sieve size within 4–100 mm), for copies of one shape at the
-/// given scales. For one shape it is 0 or 100. Throws InputError as flakinessIndex does.
+/// mass of the particles tested (sieve size within 4–63 mm, the scope of EN 933-4:2008), for
+/// copies of one shape at the given scales. For one shape it is 0 or 100. Throws InputError
+/// if no particle is within 4–63 mm.
 Real shapeIndex(const ShapeMeasures& unit, std::span<const Real> scales);
 
 } // namespace abrade

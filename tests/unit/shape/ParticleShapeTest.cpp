@@ -146,8 +146,11 @@ TEST(ParticleShape, FlakinessAndShapeIndexOfBoxes) {
     const std::vector<Real> mixed{0.02, 0.034};
     const Real flakyMass = std::pow(0.034, 3), total = std::pow(0.02, 3) + flakyMass;
     EXPECT_NEAR(flakinessIndex(m, mixed), 100.0 * flakyMass / total, 1e-12);
+    // Shape index over 4–63 mm only: the 72 mm particle (scale 0.06) is not tested.
     EXPECT_DOUBLE_EQ(shapeIndex(l, scales), 100.0);
     EXPECT_DOUBLE_EQ(shapeIndex(c, scales), 0.0);
+    EXPECT_THROW(shapeIndex(l, std::vector<Real>{0.06}), InputError);
+    EXPECT_DOUBLE_EQ(flakinessIndex(f, std::vector<Real>{0.06}), 100.0);
     EXPECT_THROW(flakinessIndex(c, std::vector<Real>{1.0}), InputError);
 }
 
