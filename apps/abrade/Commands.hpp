@@ -13,12 +13,15 @@ void registerRunCommand(CLI::App& app);
 
 /// `abrade clump`: fits a clump of spheres to an STL mesh (ClumpCommand.cpp).
 void registerClumpCommand(CLI::App& app);
+/// `abrade shape`: generates a synthetic ballast stone (ShapeCommand.cpp).
+void registerShapeCommand(CLI::App& app);
 
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
     registerRunCommand(app);
     registerBenchCommand(app);
     registerClumpCommand(app);
+    registerShapeCommand(app);
 }
 
 } // namespace abrade::app

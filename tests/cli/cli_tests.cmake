@@ -36,3 +36,7 @@ add_test(NAME cli_same_csv_for_1_and_2_threads
                  -DINPUT=${ABRADE_CLI_DIR}/good/determinism.toml -DOUT=${ABRADE_CLI_OUT}/threads
                  -P ${ABRADE_CLI_DIR}/expect_same_csv_for_threads.cmake)
 set_tests_properties(cli_same_csv_for_1_and_2_threads PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+add_test(NAME cli_shape_stl
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DOUT=${ABRADE_CLI_OUT}/shape
+                 -P ${ABRADE_CLI_DIR}/expect_shape.cmake)
