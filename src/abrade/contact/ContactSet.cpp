@@ -3,11 +3,17 @@
 namespace abrade {
 
 void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys) {
+    // Outputs are carried with the history, so that statistics and the time-step estimate
+    // read between a rebuild and the next force pass still see every touching contact.
     std::vector<ShearHistory> carried(sortedKeys.size());
+    std::vector<ContactOutput> carriedOutput(sortedKeys.size());
     std::size_t old = 0;
     for (std::size_t i = 0; i < sortedKeys.size(); ++i) {
         while (old < keys.size() && keys[old] < sortedKeys[i]) ++old;
-        if (old < keys.size() && keys[old] == sortedKeys[i]) carried[i] = history[old];
+        if (old < keys.size() && keys[old] == sortedKeys[i]) {
+            carried[i] = history[old];
+            carriedOutput[i] = output[old];
+        }
     }
     keys = std::move(sortedKeys);
     first.resize(keys.size());
@@ -17,7 +23,7 @@ void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys) {
         second[i] = keySecond(keys[i]);
     }
     history = std::move(carried);
-    output.assign(keys.size(), ContactOutput{});
+    output = std::move(carriedOutput);
 }
 
 } // namespace abrade

@@ -37,8 +37,8 @@ struct ContactSet {
 
     std::size_t size() const { return keys.size(); }
 
-    /// Replaces the pairs by `sortedKeys`, carrying the history of every pair that was
-    /// already present (a sorted merge); new pairs start with no history.
+    /// Replaces the pairs by `sortedKeys`, carrying the history and last output of every
+    /// pair that was already present (a sorted merge); new pairs start with neither.
     void rebuild(std::vector<std::uint64_t>&& sortedKeys);
 };
 

@@ -13,12 +13,15 @@ TEST(ContactSet, RebuildCarriesTheHistoryOfKeptPairsAndStartsNewOnesEmpty) {
     set.history[0].shearForce = Vec3(1, 2, 3);
     set.history[0].slidingDistance = 4;
     set.history[2].frictionalWork = 7;
+    set.output[2].overlap = 1e-5;
     set.rebuild({pairKey(0, 1), pairKey(1, 2), pairKey(2, 3), pairKey(4, 9)});
     ASSERT_EQ(set.size(), 4u);
     EXPECT_EQ(set.history[0].shearForce, Vec3(1, 2, 3));
     EXPECT_EQ(set.history[0].slidingDistance, 4);
     EXPECT_EQ(set.history[1].shearForce, Vec3::Zero());
     EXPECT_EQ(set.history[2].frictionalWork, 7);
+    EXPECT_EQ(set.output[2].overlap, 1e-5); // a touching pair still counts after a rebuild
+    EXPECT_EQ(set.output[1].overlap, 0);
     EXPECT_EQ(set.history[3].slidingDistance, 0);
     EXPECT_EQ(set.first[3], 4);
     EXPECT_EQ(set.second[3], 9);
