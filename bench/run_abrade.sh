@@ -13,7 +13,7 @@ T=$(mktemp -d /tmp/abrade_bench.XXXXXX)
 : > "$OUT"
 for n in 1000 8000 27000; do /usr/bin/python3 "$SHARED/common/lattice.py" b1 $n "$T/b1_$n.txt"; done
 /usr/bin/python3 "$SHARED/common/lattice.py" b2 1000 "$T/b2_1000.txt"
-run() { echo ">> $*" >&2; "$ABRADE" bench "$@" | tee -a "$OUT"; }
+run() { echo ">> $*" >&2; "$ABRADE" bench "$@" | tee -a "$OUT" >&2; }
 for rep in $(seq "$R"); do
   for th in 1 2; do
     run b1 --state "$T/b1_1000.txt" --steps 20000 --threads $th
