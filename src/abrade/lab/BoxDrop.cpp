@@ -1,21 +1,21 @@
 #include "abrade/lab/BoxDrop.hpp"
 
 #include "abrade/core/Error.hpp"
+#include "abrade/core/SeededRandom.hpp"
 #include "abrade/shape/ClumpTemplate.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
 
 #include <fmt/core.h>
 
 #include <cmath>
-#include <random>
 #include <thread>
 
 namespace abrade {
 
 Material toMaterial(const MaterialConfig& c) {
     if (!c.elastic) return Material{c.name, 0, 0, c.friction, 0, true};
-    return Material{c.name, c.elastic->shearModulus, c.elastic->poissonRatio, c.friction,
-                    c.elastic->density, false};
+    return Material{c.name,     c.elastic->shearModulus, c.elastic->poissonRatio,
+                    c.friction, c.elastic->density,      false};
 }
 
 namespace {
@@ -32,10 +32,9 @@ SimulationSettings settingsOf(const SimulationConfig& c) {
 }
 
 // A uniformly distributed random rotation (normalised 4D Gaussian).
-Quat randomOrientation(std::mt19937_64& rng) {
-    std::normal_distribution<Real> gauss(0, 1);
-    Quat q(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
-    return q.normalized();
+Quat randomOrientation(SeededRandom& rng) {
+    const Real w = rng.normal(), x = rng.normal(), y = rng.normal(), z = rng.normal();
+    return Quat(w, x, y, z).normalized();
 }
 
 } // namespace
@@ -43,7 +42,8 @@ Quat randomOrientation(std::mt19937_64& rng) {
 std::unique_ptr<Simulation> buildBoxDrop(const ExperimentConfig& config,
                                          const std::string& sourceName) {
     auto sim = std::make_unique<Simulation>(settingsOf(config.simulation));
-    for (const MaterialConfig& m : config.materials) sim->addMaterial(toMaterial(m));
+    for (const MaterialConfig& m : config.materials)
+        sim->addMaterial(toMaterial(m));
 
     const ParticlesConfig& p = config.particles;
     const TemplateFit fit = makeClumpTemplate(p.spheres);
@@ -57,13 +57,14 @@ std::unique_ptr<Simulation> buildBoxDrop(const ExperimentConfig& config,
             "bounding diameter {:.4g} m on the placement lattice, found room for {}",
             sourceName, p.count, cell, std::max(0L, nx * ny * nz)));
 
-    std::mt19937_64 rng(config.simulation.seed);
-    std::uniform_real_distribution<Real> scaleOf(p.scaleMin, p.scaleMax);
+    // Our own distributions on a fixed engine: the same seed gives the same sample with any
+    // standard library.
+    SeededRandom rng(config.simulation.seed);
     const Real density = config.materials[p.material].elastic->density;
     for (std::int32_t i = 0; i < p.count; ++i) {
         const long ix = i % nx, iy = (i / nx) % ny, iz = i / (nx * ny);
         const Vec3 centre((ix + 0.5) * cell, (iy + 0.5) * cell, (iz + 0.5) * cell);
-        const Real s = p.scaleMin == p.scaleMax ? p.scaleMin : scaleOf(rng);
+        const Real s = p.scaleMin == p.scaleMax ? p.scaleMin : rng.uniform(p.scaleMin, p.scaleMax);
         sim->addBody(placeClump(scaled(fit.shape, s), density, centre,
                                 randomOrientation(rng) * fit.bodyToInput, p.material));
     }
