@@ -67,16 +67,16 @@ void addClumps(Simulation& sim, const BenchOptions& o, MaterialId material) {
         const Real s = state.scales[c];
         const Quat& q = state.orientations[c];
         const Vec3 centroid = state.positions[c] + s * (q * fit.centroid);
-        sim.addBody(placeClump(scaled(fit.shape, s), kDensity, centroid, q * fit.bodyToInput,
-                               material));
+        sim.addBody(
+            placeClump(scaled(fit.shape, s), kDensity, centroid, q * fit.bodyToInput, material));
     }
     addBox(sim, state.boxSide, material);
 }
 
 void runBench(const BenchOptions& o) {
     Simulation sim(benchSettings(o));
-    const MaterialId granite = sim.addMaterial(
-        Material{"granite", kShearModulus, kPoisson, kFriction, kDensity, false});
+    const MaterialId granite =
+        sim.addMaterial(Material{"granite", kShearModulus, kPoisson, kFriction, kDensity, false});
     if (o.caseName == "b2")
         addClumps(sim, o, granite);
     else
@@ -90,7 +90,8 @@ void runBench(const BenchOptions& o) {
 
     const SimulationStats st = sim.stats();
     Real meanZ = 0;
-    for (const Vec3& x : sim.bodies().position) meanZ += x.z();
+    for (const Vec3& x : sim.bodies().position)
+        meanZ += x.z();
     meanZ /= Real(sim.bodies().size());
     const double bodies = double(sim.bodies().size());
     fmt::print("{{\"case\": \"{}\", \"n_bodies\": {}, \"n_spheres\": {}, \"threads\": {}, "

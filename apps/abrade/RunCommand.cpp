@@ -38,8 +38,9 @@ public:
         const double rate = elapsed > 0 ? double(sim.stepCount()) / elapsed : 0;
         const double fraction = sim.time() / m_duration;
         const double left = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
-        fmt::print(stderr, "[run] t = {:.4g} / {:.4g} s ({:5.1f}%)  step {}  {:.0f} steps/s  "
-                           "{:.0f} s left\n",
+        fmt::print(stderr,
+                   "[run] t = {:.4g} / {:.4g} s ({:5.1f}%)  step {}  {:.0f} steps/s  "
+                   "{:.0f} s left\n",
                    sim.time(), m_duration, 100 * std::min(1.0, fraction), sim.stepCount(), rate,
                    std::max(0.0, left));
         m_last = now;

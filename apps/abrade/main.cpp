@@ -1,8 +1,8 @@
 /// abrade command line: one subcommand per job (run, bench, ...). Every subcommand
 /// turns an InputError into exit code 2 and a NumericalError into exit code 3.
 
-#include "abrade/core/Error.hpp"
 #include "Commands.hpp"
+#include "abrade/core/Error.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>

@@ -86,9 +86,10 @@ TEST_P(SphereSphereImpact, MatchesHertzWithinOnePercent) {
     expectWithin(got, want, m, 0.01);
 }
 
-INSTANTIATE_TEST_SUITE_P(ChungOoiTest1, SphereSphereImpact,
-                         ::testing::Values(ImpactMaterial{"glass", 48e9, 0.20, 2800, 274.1e-6, 10.70e3, 40.35e-6},
-                                           ImpactMaterial{"limestone", 20e9, 0.25, 2500, 368.3e-6, 7.108e3, 54.2e-6}));
+INSTANTIATE_TEST_SUITE_P(
+    ChungOoiTest1, SphereSphereImpact,
+    ::testing::Values(ImpactMaterial{"glass", 48e9, 0.20, 2800, 274.1e-6, 10.70e3, 40.35e-6},
+                      ImpactMaterial{"limestone", 20e9, 0.25, 2500, 368.3e-6, 7.108e3, 54.2e-6}));
 
 class SpherePlaneImpact : public ::testing::TestWithParam<ImpactMaterial> {};
 
@@ -110,9 +111,10 @@ TEST_P(SpherePlaneImpact, MatchesHertzWithinOnePercent) {
     expectWithin(got, want, m, 0.01);
 }
 
-INSTANTIATE_TEST_SUITE_P(ChungOoiTest2, SpherePlaneImpact,
-                         ::testing::Values(ImpactMaterial{"aluminium", 70e9, 0.30, 2699, 49.72e-6, 11.37e3, 731.8e-6},
-                                           ImpactMaterial{"magnesium", 40e9, 0.35, 1800, 52.12e-6, 7.233e3, 767.2e-6}));
+INSTANTIATE_TEST_SUITE_P(
+    ChungOoiTest2, SpherePlaneImpact,
+    ::testing::Values(ImpactMaterial{"aluminium", 70e9, 0.30, 2699, 49.72e-6, 11.37e3, 731.8e-6},
+                      ImpactMaterial{"magnesium", 40e9, 0.35, 1800, 52.12e-6, 7.233e3, 767.2e-6}));
 
 } // namespace
 } // namespace abrade

@@ -33,28 +33,32 @@ void BodyGrid::build(std::span<const Vec3> centres, std::span<const Real> radii,
     const double maxCells = std::max<double>(64.0, 4.0 * double(n));
     auto cellsFor = [&](Real h) {
         double total = 1;
-        for (int a = 0; a < 3; ++a) total *= std::floor(extent[a] / h) + 1;
+        for (int a = 0; a < 3; ++a)
+            total *= std::floor(extent[a] / h) + 1;
         return total;
     };
-    while (cellsFor(cell) > maxCells) cell *= 1.25;
+    while (cellsFor(cell) > maxCells)
+        cell *= 1.25;
     m_origin = lo;
     m_inverseCell = 1 / cell;
-    for (int a = 0; a < 3; ++a) m_dims[a] = std::int32_t(std::floor(extent[a] / cell)) + 1;
+    for (int a = 0; a < 3; ++a)
+        m_dims[a] = std::int32_t(std::floor(extent[a] / cell)) + 1;
 
     const std::size_t cells = std::size_t(m_dims[0]) * m_dims[1] * m_dims[2];
     m_cellStart.assign(cells + 1, 0);
     m_bodyCell.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3& x = centres[i];
-        const std::int32_t c =
-            (cellOf(x, 2) * m_dims[1] + cellOf(x, 1)) * m_dims[0] + cellOf(x, 0);
+        const std::int32_t c = (cellOf(x, 2) * m_dims[1] + cellOf(x, 1)) * m_dims[0] + cellOf(x, 0);
         m_bodyCell[i] = c;
         ++m_cellStart[c + 1];
     }
-    for (std::size_t c = 0; c < cells; ++c) m_cellStart[c + 1] += m_cellStart[c];
+    for (std::size_t c = 0; c < cells; ++c)
+        m_cellStart[c + 1] += m_cellStart[c];
     m_cellBodies.resize(n);
     std::vector<std::int32_t> fill(m_cellStart.begin(), m_cellStart.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) m_cellBodies[fill[m_bodyCell[i]]++] = std::int32_t(i);
+    for (std::size_t i = 0; i < n; ++i)
+        m_cellBodies[fill[m_bodyCell[i]]++] = std::int32_t(i);
 }
 
 } // namespace abrade

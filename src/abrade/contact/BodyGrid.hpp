@@ -34,7 +34,8 @@ private:
     Vec3 m_origin = Vec3::Zero();
     Real m_inverseCell = 0;
     std::int32_t m_dims[3] = {1, 1, 1};
-    std::vector<std::int32_t> m_cellStart; ///< CSR: bodies of cell c are m_cellBodies[start[c]..start[c+1])
+    std::vector<std::int32_t>
+        m_cellStart; ///< CSR: bodies of cell c are m_cellBodies[start[c]..start[c+1])
     std::vector<std::int32_t> m_cellBodies;
     std::vector<std::int32_t> m_bodyCell;
 };

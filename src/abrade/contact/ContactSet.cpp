@@ -9,7 +9,8 @@ void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys) {
     std::vector<ContactOutput> carriedOutput(sortedKeys.size());
     std::size_t old = 0;
     for (std::size_t i = 0; i < sortedKeys.size(); ++i) {
-        while (old < keys.size() && keys[old] < sortedKeys[i]) ++old;
+        while (old < keys.size() && keys[old] < sortedKeys[i])
+            ++old;
         if (old < keys.size() && keys[old] == sortedKeys[i]) {
             carried[i] = history[old];
             carriedOutput[i] = output[old];

@@ -24,12 +24,16 @@ static_assert(sizeof(ContactOutput) == 3 * sizeof(Real), "outputs are written as
 inline std::uint64_t pairKey(std::int32_t first, std::int32_t second) {
     return (std::uint64_t(std::uint32_t(first)) << 32) | std::uint32_t(second);
 }
-inline std::int32_t keyFirst(std::uint64_t key) { return std::int32_t(key >> 32); }
-inline std::int32_t keySecond(std::uint64_t key) { return std::int32_t(key & 0xffffffffu); }
+inline std::int32_t keyFirst(std::uint64_t key) {
+    return std::int32_t(key >> 32);
+}
+inline std::int32_t keySecond(std::uint64_t key) {
+    return std::int32_t(key & 0xffffffffu);
+}
 
 /// Candidate pairs, their history and outputs, all indexed alike.
 struct ContactSet {
-    std::vector<std::uint64_t> keys; ///< sorted ascending
+    std::vector<std::uint64_t> keys;  ///< sorted ascending
     std::vector<std::int32_t> first;  ///< keyFirst of each key (plain indices for the kernels)
     std::vector<std::int32_t> second; ///< keySecond of each key
     std::vector<ShearHistory> history;

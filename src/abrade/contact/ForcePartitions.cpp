@@ -37,8 +37,10 @@ void ForcePartitions::build(std::span<const std::uint64_t> keys, std::size_t nSp
 
     m_slotStart.assign(nSpheres + 1, 0);
     for (const auto& spheres : touched)
-        for (std::int32_t s : spheres) ++m_slotStart[s + 1];
-    for (std::size_t s = 0; s < nSpheres; ++s) m_slotStart[s + 1] += m_slotStart[s];
+        for (std::int32_t s : spheres)
+            ++m_slotStart[s + 1];
+    for (std::size_t s = 0; s < nSpheres; ++s)
+        m_slotStart[s + 1] += m_slotStart[s];
     m_slots.resize(std::size_t(m_slotStart[nSpheres]));
     std::vector<std::int32_t> fill(m_slotStart.begin(), m_slotStart.end() - 1);
     for (std::int32_t p = 0; p < parts; ++p)

@@ -45,8 +45,7 @@ inline void rotor(int axis, Quat& q, Vec3& bodyMomentum, const Vec3& inverseIner
 /// `worldMomentum` held constant (no torque during the drift). `inverseInertia`: the
 /// inverse principal moments. Returns the body-frame angular momentum at the end, from
 /// which ω follows.
-inline Vec3 freeRotation(Quat& q, const Vec3& worldMomentum, const Vec3& inverseInertia,
-                         Real dt) {
+inline Vec3 freeRotation(Quat& q, const Vec3& worldMomentum, const Vec3& inverseInertia, Real dt) {
     Vec3 lb = q.conjugate() * worldMomentum;
     const Real half = Real(0.5) * dt;
     detail::rotor(0, q, lb, inverseInertia, half);

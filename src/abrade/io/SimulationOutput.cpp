@@ -72,6 +72,8 @@ void SimulationOutput::writeFrame(Simulation& sim) {
     ++m_frame;
 }
 
-void SimulationOutput::finish() { m_series.finish(); }
+void SimulationOutput::finish() {
+    m_series.finish();
+}
 
 } // namespace abrade

@@ -58,10 +58,9 @@ inline void rotateShear(Real nx, Real ny, Real nz, Real twist, Real& fx, Real& f
 /// overlap δ ≥ 0, R*, tangential increment du. Updates the spring, ΣS and Σ work; returns
 /// the force on B in (Fx, Fy, Fz) and F_n, S, k_n, k_s.
 inline void hertzMindlin(Real nx, Real ny, Real nz, Real overlap, Real effRadius, Real dux,
-                         Real duy, Real duz, const PairParams& pair, Real& fx, Real& fy,
-                         Real& fz, Real& slidingDistance, Real& frictionalWork, Real& forceX,
-                         Real& forceY, Real& forceZ, Real& fn, Real& sliding, Real& kn,
-                         Real& ks) {
+                         Real duy, Real duz, const PairParams& pair, Real& fx, Real& fy, Real& fz,
+                         Real& slidingDistance, Real& frictionalWork, Real& forceX, Real& forceY,
+                         Real& forceZ, Real& fn, Real& sliding, Real& kn, Real& ks) {
     const Real contactRadius = std::sqrt(effRadius * overlap); // a = √(R*δ)
     fn = (Real(4) / 3) * pair.eStar * contactRadius * overlap;
     kn = 2 * pair.eStar * contactRadius;
@@ -104,8 +103,7 @@ inline ContactResponse hertzMindlin(const Vec3& n, Real overlap, Real effRadius,
                       tangentialIncrement.y(), tangentialIncrement.z(), pair,
                       history.shearForce.x(), history.shearForce.y(), history.shearForce.z(),
                       history.slidingDistance, history.frictionalWork, r.force.x(), r.force.y(),
-                      r.force.z(), r.normalForce, r.sliding, r.normalStiffness,
-                      r.shearStiffness);
+                      r.force.z(), r.normalForce, r.sliding, r.normalStiffness, r.shearStiffness);
     return r;
 }
 

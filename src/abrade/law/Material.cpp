@@ -26,8 +26,8 @@ PairParams mixMaterials(const Material& a, const Material& b) {
     const Real cn = normalCompliance(a) + normalCompliance(b);
     const Real cs = shearCompliance(a) + shearCompliance(b);
     if (cn <= 0 || cs <= 0)
-        throw std::invalid_argument("two rigid materials cannot be in contact: " + a.name +
-                                    ", " + b.name);
+        throw std::invalid_argument("two rigid materials cannot be in contact: " + a.name + ", " +
+                                    b.name);
     return PairParams{1 / cn, 1 / cs, std::min(a.friction, b.friction)};
 }
 

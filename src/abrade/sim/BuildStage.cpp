@@ -43,7 +43,8 @@ Real Simulation::maxDisplacementSinceBuild() const {
 void Simulation::rebuildContactsIfNeeded() {
     const Real spheres = maxDisplacementSinceBuild();
     Real walls = 0;
-    for (const PlaneWall& p : m_planes) walls = std::max(walls, p.travelSinceBuild);
+    for (const PlaneWall& p : m_planes)
+        walls = std::max(walls, p.travelSinceBuild);
     walls = std::max(walls, maxMeshDisplacementSinceBuild());
     // Two spheres close their gap by at most 2·max; a sphere and a wall by max + travel.
     // (NaN positions compare false here; the fault check of the run reports them.)
@@ -68,33 +69,36 @@ void Simulation::buildContacts() {
         const std::int32_t nb = std::int32_t(nBodies);
 #pragma omp for schedule(dynamic, 256)
         for (std::int32_t chunk = 0; chunk < nb; chunk += 256) {
-            m_grid.forEachPair(chunk, std::min(chunk + 256, nb), [&](std::int32_t i,
-                                                                     std::int32_t j) {
-                if (m_bodies.isLoneSphere[i] && m_bodies.isLoneSphere[j]) {
-                    mine.push_back(pairKey(m_bodies.firstSphere[i], m_bodies.firstSphere[j]));
-                    return;
-                }
-                membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i],
-                            m_bodies.position[j], m_bodies.boundingRadius[j] + skin, nearA);
-                membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j],
-                            m_bodies.position[i], m_bodies.boundingRadius[i] + skin, nearB);
-                for (SphereId a : nearA) {
-                    const SphereGeometry& ga = m_spheres.geometry[a];
-                    for (SphereId b : nearB) {
-                        const SphereGeometry& gb = m_spheres.geometry[b];
-                        const Real reach = ga.radius + gb.radius + skin;
-                        if ((ga.position - gb.position).squaredNorm() < reach * reach)
-                            mine.push_back(pairKey(a, b)); // a < b: bodies i < j own ranges in order
+            m_grid.forEachPair(
+                chunk, std::min(chunk + 256, nb), [&](std::int32_t i, std::int32_t j) {
+                    if (m_bodies.isLoneSphere[i] && m_bodies.isLoneSphere[j]) {
+                        mine.push_back(pairKey(m_bodies.firstSphere[i], m_bodies.firstSphere[j]));
+                        return;
                     }
-                }
-            });
+                    membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i],
+                                m_bodies.position[j], m_bodies.boundingRadius[j] + skin, nearA);
+                    membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j],
+                                m_bodies.position[i], m_bodies.boundingRadius[i] + skin, nearB);
+                    for (SphereId a : nearA) {
+                        const SphereGeometry& ga = m_spheres.geometry[a];
+                        for (SphereId b : nearB) {
+                            const SphereGeometry& gb = m_spheres.geometry[b];
+                            const Real reach = ga.radius + gb.radius + skin;
+                            if ((ga.position - gb.position).squaredNorm() < reach * reach)
+                                mine.push_back(
+                                    pairKey(a, b)); // a < b: bodies i < j own ranges in order
+                        }
+                    }
+                });
         }
     }
     std::vector<std::uint64_t> keys;
     std::size_t total = 0;
-    for (const auto& f : found) total += f.size();
+    for (const auto& f : found)
+        total += f.size();
     keys.reserve(total);
-    for (const auto& f : found) keys.insert(keys.end(), f.begin(), f.end());
+    for (const auto& f : found)
+        keys.insert(keys.end(), f.begin(), f.end());
     std::sort(keys.begin(), keys.end());
     m_sphereContacts.rebuild(std::move(keys));
 
@@ -120,16 +124,20 @@ void Simulation::buildContacts() {
     m_partitions.build(m_sphereContacts.keys, m_spheres.size());
     m_wallLoads.assign(m_wallContacts.size(), ForcePartitions::Accumulator{});
     m_wallStart.assign(m_spheres.size() + 1, 0);
-    for (std::uint64_t key : m_wallContacts.keys) ++m_wallStart[keyFirst(key) + 1];
-    for (std::size_t s = 0; s < m_spheres.size(); ++s) m_wallStart[s + 1] += m_wallStart[s];
+    for (std::uint64_t key : m_wallContacts.keys)
+        ++m_wallStart[keyFirst(key) + 1];
+    for (std::size_t s = 0; s < m_spheres.size(); ++s)
+        m_wallStart[s + 1] += m_wallStart[s];
 
     std::vector<std::uint8_t> active(nBodies, 0);
     for (std::uint64_t key : m_sphereContacts.keys) {
         active[m_spheres.body[keyFirst(key)]] = 1;
         active[m_spheres.body[keySecond(key)]] = 1;
     }
-    for (std::uint64_t key : m_wallContacts.keys) active[m_spheres.body[keyFirst(key)]] = 1;
-    for (std::uint64_t key : m_meshContacts.groupKeys()) active[m_spheres.body[keyFirst(key)]] = 1;
+    for (std::uint64_t key : m_wallContacts.keys)
+        active[m_spheres.body[keyFirst(key)]] = 1;
+    for (std::uint64_t key : m_meshContacts.groupKeys())
+        active[m_spheres.body[keyFirst(key)]] = 1;
     m_activeBodies.clear();
     m_activeClumps.clear();
     m_hasIdleClumps = false;
@@ -147,7 +155,8 @@ void Simulation::buildContacts() {
 
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;
-    for (PlaneWall& p : m_planes) p.travelSinceBuild = 0;
+    for (PlaneWall& p : m_planes)
+        p.travelSinceBuild = 0;
     ++m_buildCount;
 }
 

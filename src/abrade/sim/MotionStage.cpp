@@ -18,8 +18,8 @@ namespace {
 inline void dampComponents(Vec3& load, const Vec3& velocity, const Vec3& acceleration, Real alpha,
                            Real dt) {
     for (int i = 0; i < 3; ++i)
-        load[i] -= std::copysign(alpha * std::abs(load[i]),
-                                 velocity[i] + 0.5 * dt * acceleration[i]);
+        load[i] -=
+            std::copysign(alpha * std::abs(load[i]), velocity[i] + 0.5 * dt * acceleration[i]);
 }
 
 // q ← exp(ω dt) q: a prescribed rotation at constant world angular velocity.

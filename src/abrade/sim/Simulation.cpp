@@ -62,8 +62,8 @@ BodyId Simulation::addBody(const BodyDescription& d) {
         reach = std::max(reach, m.centre.norm());
         bound = std::max(bound, m.centre.norm() + m.radius);
         m_spheres.geometry.push_back(SphereGeometry{d.position + q * m.centre, m.radius});
-        m_spheres.motion.push_back(SphereMotion{
-            d.velocity + d.angularVelocity.cross(q * m.centre), d.angularVelocity});
+        m_spheres.motion.push_back(
+            SphereMotion{d.velocity + d.angularVelocity.cross(q * m.centre), d.angularVelocity});
         m_spheres.body.push_back(id);
         m_spheres.material.push_back(d.material);
         m_spheres.localPosition.push_back(m.centre);
@@ -82,8 +82,8 @@ BodyId Simulation::addSphere(const Vec3& centre, Real radius, MaterialId materia
         throw std::invalid_argument("unknown material id");
     BodyDescription d;
     d.members = {Sphere{Vec3::Zero(), radius}};
-    d.mass = m_materials[material].density * (4.0 / 3.0) * std::numbers::pi * radius * radius *
-             radius;
+    d.mass =
+        m_materials[material].density * (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
     d.principalInertia = Vec3::Constant(0.4 * d.mass * radius * radius);
     d.position = centre;
     d.velocity = velocity;
@@ -120,7 +120,8 @@ void Simulation::setPlaneVelocity(PlaneId plane, const Vec3& velocity) {
 void Simulation::prepare() {
     if (m_settings.skin <= 0) {
         Real rmin = std::numeric_limits<Real>::infinity();
-        for (const SphereGeometry& g : m_spheres.geometry) rmin = std::min(rmin, g.radius);
+        for (const SphereGeometry& g : m_spheres.geometry)
+            rmin = std::min(rmin, g.radius);
         m_settings.skin = std::isfinite(rmin) ? 0.1 * rmin : 1e-3;
     }
     buildContacts();
@@ -152,8 +153,8 @@ Real Simulation::criticalTimeStep() const {
     Real critical = std::numeric_limits<Real>::infinity();
     for (std::size_t s = 0; s < m_spheres.size(); ++s) {
         const Material& m = m_materials[m_spheres.material[s]];
-        critical = std::min(critical, rayleighTimeStep(m_spheres.geometry[s].radius,
-                                                       m.shearModulus, m.poisson, m.density));
+        critical = std::min(critical, rayleighTimeStep(m_spheres.geometry[s].radius, m.shearModulus,
+                                                       m.poisson, m.density));
     }
     // Contact-based estimate √(m/K), √(I/K_rot) from the current contact stiffnesses
     // k_n = 2E*√(R*δ), k_s = 8G*√(R*δ) (physics.md §4): Hertz stiffness grows with force,
@@ -194,8 +195,8 @@ Real Simulation::criticalTimeStep() const {
         if (stiffness[b] > 0)
             critical = std::min(critical, std::sqrt(m_bodies.mass[b] / stiffness[b]));
         if (rotational[b] > 0)
-            critical = std::min(critical, std::sqrt(m_bodies.principalInertia[b].minCoeff() /
-                                                    rotational[b]));
+            critical = std::min(critical,
+                                std::sqrt(m_bodies.principalInertia[b].minCoeff() / rotational[b]));
     }
     return critical;
 }
@@ -215,7 +216,8 @@ void Simulation::step() {
 }
 
 void Simulation::run(std::int64_t steps) {
-    for (std::int64_t i = 0; i < steps; ++i) step();
+    for (std::int64_t i = 0; i < steps; ++i)
+        step();
 }
 
 SimulationStats Simulation::stats() const {
@@ -237,8 +239,8 @@ SimulationStats Simulation::stats() const {
         for (std::size_t k = 0; k < set.size(); ++k)
             if (set.output[k].overlap > 0) {
                 ++n;
-                contactForceSum += std::hypot(set.output[k].normalForce,
-                                              set.history[k].shearForce.norm());
+                contactForceSum +=
+                    std::hypot(set.output[k].normalForce, set.history[k].shearForce.norm());
             }
     };
     count(m_sphereContacts, s.sphereContacts);

@@ -23,11 +23,11 @@ namespace abrade {
 
 /// Everything needed to add a rigid body; mass properties come from shape/ (voxels).
 struct BodyDescription {
-    std::vector<Sphere> members;         ///< body frame, origin at the centroid
-    Real mass = 0;                       ///< kg
+    std::vector<Sphere> members;          ///< body frame, origin at the centroid
+    Real mass = 0;                        ///< kg
     Vec3 principalInertia = Vec3::Zero(); ///< kg m², body axes
-    Vec3 position = Vec3::Zero();        ///< centroid, world
-    Quat orientation = Quat::Identity(); ///< body → world
+    Vec3 position = Vec3::Zero();         ///< centroid, world
+    Quat orientation = Quat::Identity();  ///< body → world
     Vec3 velocity = Vec3::Zero();
     Vec3 angularVelocity = Vec3::Zero(); ///< world frame
     MaterialId material = 0;
@@ -139,8 +139,8 @@ private:
     std::vector<PlaneWall> m_planes;
     std::vector<MeshWall> m_meshes;
 
-    ContactSet m_sphereContacts; ///< keys (sphere a, sphere b), a < b, different bodies
-    ContactSet m_wallContacts;   ///< keys (sphere, plane)
+    ContactSet m_sphereContacts;  ///< keys (sphere a, sphere b), a < b, different bodies
+    ContactSet m_wallContacts;    ///< keys (sphere, plane)
     ForcePartitions m_partitions; ///< reduction buffers of the sphere–sphere pairs
     std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
     /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
@@ -149,7 +149,7 @@ private:
     std::vector<BodyId> m_activeClumps; ///< active bodies of several spheres (members placed)
     bool m_hasIdleClumps = false;       ///< some clump has no candidate contact
     bool m_spheresStale = false;        ///< members of idle clumps lag their bodies
-    MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere
+    MeshContactList m_meshContacts;     ///< (sphere, mesh) groups, sorted by sphere
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;

@@ -9,9 +9,9 @@ namespace abrade {
 
 /// Settings fixed when a Simulation is created.
 struct SimulationSettings {
-    Vec3 gravity = Vec3::Zero(); ///< m/s², not damped (physics.md §2)
-    Real damping = 0;            ///< local damping α in [0, 1) (physics.md §2)
-    Real skin = 0;               ///< Verlet skin, m; 0: a tenth of the smallest sphere radius
+    Vec3 gravity = Vec3::Zero();       ///< m/s², not damped (physics.md §2)
+    Real damping = 0;                  ///< local damping α in [0, 1) (physics.md §2)
+    Real skin = 0;                     ///< Verlet skin, m; 0: a tenth of the smallest sphere radius
     std::optional<Real> fixedTimeStep; ///< s; nullopt: automatic (physics.md §4)
     Real safetyFactor = 0.2;           ///< fraction of the critical step used when automatic
     int timeStepRecheckInterval = 100; ///< steps between re-estimates of the critical step

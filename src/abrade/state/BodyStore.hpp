@@ -22,10 +22,10 @@ struct BodyStore {
     std::vector<Vec3> angularMomentum; ///< world frame, kg m²/s (clumps)
 
     // Mass properties.
-    std::vector<Real> mass;             ///< kg
-    std::vector<Real> inverseMass;      ///< 1/kg
-    std::vector<Vec3> principalInertia; ///< body-frame principal moments, kg m²
-    std::vector<Vec3> inverseInertia;   ///< their inverses
+    std::vector<Real> mass;                 ///< kg
+    std::vector<Real> inverseMass;          ///< 1/kg
+    std::vector<Vec3> principalInertia;     ///< body-frame principal moments, kg m²
+    std::vector<Vec3> inverseInertia;       ///< their inverses
     std::vector<std::uint8_t> isLoneSphere; ///< 1: a single centred sphere, isotropic inertia
 
     // Loads of the current step.

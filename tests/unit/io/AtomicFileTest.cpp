@@ -1,5 +1,5 @@
-#include "support/InputErrorMessage.hpp"
 #include "abrade/io/AtomicFile.hpp"
+#include "support/InputErrorMessage.hpp"
 
 #include "abrade/core/Error.hpp"
 #include "abrade/io/FdOutputBuffer.hpp"

@@ -1,5 +1,5 @@
-#include "support/InputErrorMessage.hpp"
 #include "abrade/io/ClumpTemplateFile.hpp"
+#include "support/InputErrorMessage.hpp"
 
 #include "abrade/core/Error.hpp"
 

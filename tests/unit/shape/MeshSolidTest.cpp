@@ -1,5 +1,5 @@
-#include "support/InputErrorMessage.hpp"
 #include "abrade/shape/MeshSolid.hpp"
+#include "support/InputErrorMessage.hpp"
 
 #include "abrade/core/Error.hpp"
 #include "abrade/io/StlReader.hpp"

@@ -10,7 +10,9 @@
 namespace abrade {
 namespace {
 
-Material granite() { return Material{"granite", 28e9, 0.25, 0.5, 2650, false}; }
+Material granite() {
+    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
+}
 
 TEST(BodyMotion, FreeFallFollowsGravityExactlyWithLeapfrog) {
     SimulationSettings s;
@@ -47,8 +49,8 @@ TEST(BodyMotion, FixedBodyStaysAndPrescribedBodyMovesAtItsVelocity) {
     sim.run(2000); // t = 0.02 s
     const Real t = sim.time();
     EXPECT_EQ(sim.bodies().position[fixed], Vec3(0, 0, 0));
-    EXPECT_NEAR((sim.bodies().position[moved] - Vec3(1 + 0.5 * t, -0.25 * t, 0.125 * t)).norm(),
-                0, 1e-12);
+    EXPECT_NEAR((sim.bodies().position[moved] - Vec3(1 + 0.5 * t, -0.25 * t, 0.125 * t)).norm(), 0,
+                1e-12);
     // The prescribed spin turns the clump by ω t about z: its first member follows.
     const Real angle = 2.0 * t;
     const Vec3 member = sim.spheres().geometry[sim.bodies().firstSphere[spun]].position;
