@@ -1,5 +1,7 @@
 #include "abrade/contact/BodyGrid.hpp"
 
+#include "abrade/contact/GridCellSize.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -27,18 +29,8 @@ void BodyGrid::build(std::span<const Vec3> centres, std::span<const Real> radii,
             maxRadius = std::max(maxRadius, radii[i]);
         }
     }
-    Real cell = std::max(2 * maxRadius + margin, Real(1e-12));
-    // Bound the number of cells by a few per body: a sparse cloud gets wider cells.
     const Vec3 extent = (hi - lo).cwiseMax(Vec3::Zero());
-    const double maxCells = std::max<double>(64.0, 4.0 * double(n));
-    auto cellsFor = [&](Real h) {
-        double total = 1;
-        for (int a = 0; a < 3; ++a)
-            total *= std::floor(extent[a] / h) + 1;
-        return total;
-    };
-    while (cellsFor(cell) > maxCells)
-        cell *= 1.25;
+    const Real cell = boundedCellSize(extent, 2 * maxRadius + margin, n);
     m_origin = lo;
     m_inverseCell = 1 / cell;
     for (int a = 0; a < 3; ++a)

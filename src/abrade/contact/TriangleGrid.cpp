@@ -1,5 +1,7 @@
 #include "abrade/contact/TriangleGrid.hpp"
 
+#include "abrade/contact/GridCellSize.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -41,17 +43,8 @@ void TriangleGrid::build(const TriangleMesh& mesh) {
     // Cells about one triangle wide; a mesh of few, spread-out triangles (or a sheet much
     // wider than its triangles in all three directions) gets wider cells, at most a few per
     // triangle.
-    Real cell = std::max(2 * m_maxRadius, Real(1e-12));
     const Vec3 extent = m_hi - m_lo;
-    const double maxCells = std::max<double>(64.0, 4.0 * double(n));
-    auto cellsFor = [&](Real h) {
-        double total = 1;
-        for (int a = 0; a < 3; ++a)
-            total *= std::floor(extent[a] / h) + 1;
-        return total;
-    };
-    while (cellsFor(cell) > maxCells)
-        cell *= 1.25;
+    const Real cell = boundedCellSize(extent, 2 * m_maxRadius, n);
     m_inverseCell = 1 / cell;
     for (int a = 0; a < 3; ++a)
         m_dims[a] = std::int32_t(std::floor(extent[a] / cell)) + 1;
