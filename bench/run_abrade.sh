@@ -8,6 +8,9 @@ cd "$(dirname "$0")/.."
 R=${1:-3}
 SHARED=$(cd ../shared/bench && pwd)
 ABRADE=./build/release/abrade
+# Threads spin at the barriers between stages instead of sleeping: a step is short, and a
+# sleeping thread costs a wake-up per barrier (docs/performance.md). Override to compare.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
 OUT=${OUT:-/tmp/abrade_bench.jsonl}
 T=$(mktemp -d /tmp/abrade_bench.XXXXXX)
 : > "$OUT"
