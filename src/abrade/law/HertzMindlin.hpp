@@ -107,4 +107,15 @@ inline ContactResponse hertzMindlin(const Vec3& n, Real overlap, Real effRadius,
     return r;
 }
 
+/// One step of a contact from its kinematics (the form walls use): the tangential part of
+/// the relative velocity of B's material point w.r.t. A's, times dt, is the increment; the
+/// spring first turns with the pair's mean spin `meanSpin` (rad/s) about the normal n.
+inline ContactResponse contactStep(const Vec3& n, Real overlap, Real effRadius,
+                                   const Vec3& relativeVelocity, Real meanSpin, Real dt,
+                                   const PairParams& pair, ShearHistory& history) {
+    const Vec3 tangential = relativeVelocity - n * n.dot(relativeVelocity);
+    rotateShearForce(history.shearForce, n, meanSpin * dt);
+    return hertzMindlin(n, overlap, effRadius, tangential * dt, pair, history);
+}
+
 } // namespace abrade

@@ -16,18 +16,6 @@ using Accumulator = ForcePartitions::Accumulator;
 // Pairs handled per vectorised block of the sphere–sphere loop.
 constexpr int kBlock = 64;
 
-// One law code path for every pair: geometry in, force on B out (DESIGN.md example 4).
-// n points from A to B; relativeVelocity is that of B's material point w.r.t. A's.
-inline Vec3 applyLaw(const Vec3& n, Real overlap, Real effRadius, const Vec3& relativeVelocity,
-                     Real meanSpin, const PairParams& pair, Real dt, ShearHistory& history,
-                     ContactOutput& out) {
-    const Vec3 tangential = relativeVelocity - n * n.dot(relativeVelocity);
-    rotateShearForce(history.shearForce, n, meanSpin * dt);
-    const ContactResponse r = hertzMindlin(n, overlap, effRadius, tangential * dt, pair, history);
-    out = ContactOutput{r.normalForce, r.sliding, overlap};
-    return r.force;
-}
-
 // A candidate pair that is not touching: no force, and the shear spring is cut.
 inline void separate(ShearHistory& history, ContactOutput& out) {
     if (out.overlap != 0) out = ContactOutput{};
@@ -207,10 +195,10 @@ void Simulation::computeContactForces() {
         const Vec3 relative =
             motion[s].velocity - arm * motion[s].angularVelocity.cross(w.normal) - w.velocity;
         const Real meanSpin = 0.5 * w.normal.dot(motion[s].angularVelocity);
-        const Vec3 f =
-            applyLaw(w.normal, overlap, g.radius, relative, meanSpin,
-                     pairParams(w.material, material[s]), dt, wallHistory[k], wallOutput[k]);
-        wallLoads[k] = Accumulator{f, -arm * w.normal.cross(f)};
+        const ContactResponse r = contactStep(w.normal, overlap, g.radius, relative, meanSpin, dt,
+                                              pairParams(w.material, material[s]), wallHistory[k]);
+        wallOutput[k] = ContactOutput{r.normalForce, r.sliding, overlap};
+        wallLoads[k] = Accumulator{r.force, -arm * w.normal.cross(r.force)};
     });
 
     computeMeshContactForces();

@@ -141,13 +141,11 @@ void Simulation::computeMeshContactForces() {
                 const Real arm = g.radius - 0.5 * overlap;
                 const Vec3 relative =
                     motion.velocity - arm * motion.angularVelocity.cross(n) - wallVelocity;
-                const Vec3 tangential = relative - n * n.dot(relative);
                 const Real meanSpin = 0.5 * n.dot(motion.angularVelocity);
                 ShearHistory history =
                     source[j] >= 0 ? previous[std::size_t(source[j])].history : ShearHistory{};
-                rotateShearForce(history.shearForce, n, meanSpin * dt);
                 const ContactResponse r =
-                    hertzMindlin(n, overlap, g.radius, tangential * dt, pair, history);
+                    contactStep(n, overlap, g.radius, relative, meanSpin, dt, pair, history);
                 m_meshContacts.appendContact(
                     group, MeshWallContact{n, contact.barycentric, r.force, history,
                                            ContactOutput{r.normalForce, r.sliding, overlap},
