@@ -31,13 +31,16 @@ Real Simulation::maxDisplacementSinceBuild() const {
     const std::int64_t n = std::int64_t(b.size());
     // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
     // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
-    return parallelMax(m_settings.threads, n, [&](std::int64_t i) {
-        Real d = (b.position[i] - b.positionAtBuild[i]).norm();
-        if (!b.isLoneSphere[i])
-            d += 2 * b.memberReach[i] *
-                 (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
-        return d;
+    // The largest square is taken, so a lone sphere needs no square root.
+    const Real largest2 = parallelMax(m_settings.threads, n, [&](std::int64_t i) {
+        const Vec3 moved = b.position[i] - b.positionAtBuild[i];
+        if (b.isLoneSphere[i]) return moved.squaredNorm();
+        const Real d = moved.norm() +
+                       2 * b.memberReach[i] *
+                           (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
+        return d * d;
     });
+    return std::sqrt(largest2);
 }
 
 void Simulation::rebuildContactsIfNeeded() {

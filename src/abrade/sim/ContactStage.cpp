@@ -32,6 +32,8 @@ struct PairArrays {
     const MaterialId* material;
     const PairParams* pairTable;
     std::int32_t nMaterials;
+    /// The constants of every pair when all spheres share a material, else null.
+    const PairParams* uniformPair;
     Real* history;
     Real* output;
     Real dt;
@@ -66,7 +68,9 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
         const std::int64_t k = start + i;
         for (int c = 0; c < 5; ++c)
             hist[c][i] = H[5 * k + c];
-        const PairParams& pair = pairTable[material[first[k]] * nMaterials + material[second[k]]];
+        const PairParams& pair =
+            arrays.uniformPair ? *arrays.uniformPair
+                               : pairTable[material[first[k]] * nMaterials + material[second[k]]];
         eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
     }
 #pragma omp simd
@@ -142,6 +146,9 @@ void Simulation::computeContactForces() {
                             material,
                             m_pairParams.data(),
                             std::int32_t(m_materials.size()),
+                            m_uniformSphereMaterial >= 0
+                                ? &pairParams(m_uniformSphereMaterial, m_uniformSphereMaterial)
+                                : nullptr,
                             &m_sphereContacts.history.data()->shearForce.x(),
                             &m_sphereContacts.output.data()->normalForce,
                             dt};

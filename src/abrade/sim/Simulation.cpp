@@ -32,6 +32,10 @@ BodyId Simulation::addBody(const BodyDescription& d) {
     if (d.material < 0 || std::size_t(d.material) >= m_materials.size())
         throw std::invalid_argument("unknown material id");
     const BodyId id = BodyId(m_bodies.size());
+    if (m_spheres.size() == 0)
+        m_uniformSphereMaterial = d.material;
+    else if (m_uniformSphereMaterial != d.material)
+        m_uniformSphereMaterial = -1;
     BodyStore& b = m_bodies;
     const Quat q = d.orientation.normalized();
     b.position.push_back(d.position);

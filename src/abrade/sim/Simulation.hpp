@@ -134,6 +134,9 @@ private:
     SimulationSettings m_settings;
     std::vector<Material> m_materials;
     std::vector<PairParams> m_pairParams; ///< materials × materials, row-major
+    /// The material of every sphere when they all share one (−1 when they do not, or none yet):
+    /// the sphere–sphere loop then skips the per-pair material lookup.
+    MaterialId m_uniformSphereMaterial = -1;
     BodyStore m_bodies;
     SphereStore m_spheres;
     std::vector<PlaneWall> m_planes;
