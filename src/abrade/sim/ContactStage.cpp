@@ -141,16 +141,18 @@ void Simulation::computeContactForces() {
     const MaterialId* material = m_spheres.material.data();
     const PairArrays arrays{m_sphereContacts.first.data(),
                             m_sphereContacts.second.data(),
-                            &geometry->position.x(),
-                            &motion->velocity.x(),
+                            // The layouts are pinned by static_asserts; a cast, not a
+                            // member access, so that empty stores (null data) stay defined.
+                            reinterpret_cast<const Real*>(geometry),
+                            reinterpret_cast<const Real*>(motion),
                             material,
                             m_pairParams.data(),
                             std::int32_t(m_materials.size()),
                             m_uniformSphereMaterial >= 0
                                 ? &pairParams(m_uniformSphereMaterial, m_uniformSphereMaterial)
                                 : nullptr,
-                            &m_sphereContacts.history.data()->shearForce.x(),
-                            &m_sphereContacts.output.data()->normalForce,
+                            reinterpret_cast<Real*>(m_sphereContacts.history.data()),
+                            reinterpret_cast<Real*>(m_sphereContacts.output.data()),
                             dt};
     const std::int32_t partitions = m_partitions.count();
 
