@@ -3,6 +3,7 @@
 // against its inside, each with the candidate triangles a broad phase with a skin would give.
 
 #include "abrade/contact/SphereMeshContacts.hpp"
+#include "abrade/shape/CylinderMesh.hpp"
 
 #include <benchmark/benchmark.h>
 #include <cmath>
@@ -12,25 +13,6 @@
 namespace {
 
 using namespace abrade;
-
-TriangleMesh cylinder(int around, int rows, Real radius, Real height) {
-    TriangleMesh mesh;
-    for (int j = 0; j <= rows; ++j) {
-        for (int i = 0; i < around; ++i) {
-            const Real phi = 2 * std::numbers::pi * i / around;
-            mesh.vertices.emplace_back(radius * std::cos(phi), radius * std::sin(phi),
-                                       height * j / rows);
-        }
-    }
-    auto id = [around](int i, int j) { return static_cast<std::int32_t>(j * around + i % around); };
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < around; ++i) {
-            mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    }
-    return mesh;
-}
 
 struct Workload {
     TriangleMesh mesh;
@@ -46,7 +28,7 @@ struct Workload {
 Workload makeWorkload(int count, Real r, Real skin) {
     constexpr int kAround = 48;
     const Real radius = 0.15;
-    Workload w{cylinder(kAround, 45, radius, 0.45), {}, {}, {}, r};
+    Workload w{cylinderMesh(radius, 0.45, kAround, 45), {}, {}, {}, r};
     w.topology = MeshTopology(w.mesh);
     std::mt19937_64 rng(1);
     std::uniform_real_distribution<Real> unit(0, 1);

@@ -6,7 +6,7 @@
 
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 
-#include "CylinderMesh.hpp"
+#include "abrade/shape/CylinderMesh.hpp"
 #include "MeshFixtures.hpp"
 
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ std::vector<NamedMesh> meshes() {
     apart.vertices = {Vec3(0, 0, 0), Vec3(1e-3, 0, 0),  Vec3(0, 1e-3, 0),
                       Vec3(5, 5, 5), Vec3(5, 5.002, 5), Vec3(5.001, 5, 5)};
     apart.triangles = {{0, 1, 2}, {3, 4, 5}};
-    return {{"membrane", test::cylinderMesh(0.15, 0.45, 48, 45)},
+    return {{"membrane", cylinderMesh(0.15, 0.45, 48, 45)},
             {"ring patch", test::transformed(test::ringPatch(0.01, 7), test::genericRotation(),
                                              Vec3(0.3, -0.2, 0.1))},
             {"box", test::boxMesh(Vec3(-0.1, -0.2, -0.05), Vec3(0.2, 0.1, 0.3))},

@@ -6,7 +6,7 @@
 #include "abrade/core/Error.hpp"
 #include "abrade/sim/Simulation.hpp"
 
-#include "../contact/CylinderMesh.hpp"
+#include "abrade/shape/CylinderMesh.hpp"
 #include "../contact/MeshFixtures.hpp"
 
 #include <gtest/gtest.h>
@@ -81,7 +81,7 @@ TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
     settings.skin = 2e-3;
     Simulation sim(settings);
     const MaterialId granite = sim.addMaterial(kGranite);
-    const TriangleMesh membrane = test::cylinderMesh(0.15, 0.45, 48, 45);
+    const TriangleMesh membrane = cylinderMesh(0.15, 0.45, 48, 45);
     ASSERT_EQ(membrane.triangles.size(), 4320u);
     sim.addMesh(membrane, granite);
     std::mt19937_64 random(99);

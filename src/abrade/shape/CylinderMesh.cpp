@@ -1,9 +1,9 @@
-#include "CylinderMesh.hpp"
+#include "abrade/shape/CylinderMesh.hpp"
 
 #include <cmath>
 #include <numbers>
 
-namespace abrade::test {
+namespace abrade {
 
 TriangleMesh cylinderMesh(Real radius, Real height, int around, int rows) {
     TriangleMesh mesh;
@@ -26,4 +26,4 @@ TriangleMesh cylinderMesh(Real radius, Real height, int around, int rows) {
     return mesh;
 }
 
-} // namespace abrade::test
+} // namespace abrade

@@ -4,7 +4,7 @@
 #include "abrade/core/Types.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
 
-namespace abrade::test {
+namespace abrade {
 
 /// The open lateral surface of a cylinder of `radius` (m) about the z axis, z in
 /// [0, height]: rows + 1 rings of `around` vertices (vertex ring·around + k at angle
@@ -12,4 +12,4 @@ namespace abrade::test {
 /// the right-hand normal pointing outward. around = 48, rows = 45 gives the paper's 4320.
 TriangleMesh cylinderMesh(Real radius, Real height, int around, int rows);
 
-} // namespace abrade::test
+} // namespace abrade
