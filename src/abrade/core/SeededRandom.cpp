@@ -36,4 +36,9 @@ Vec3 SeededRandom::unitVector() {
     return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
+Quat SeededRandom::rotation() {
+    const Real w = normal(), x = normal(), y = normal(), z = normal();
+    return Quat(w, x, y, z).normalized();
+}
+
 } // namespace abrade

@@ -31,6 +31,9 @@ public:
     /// A direction uniformly distributed on the unit sphere (Archimedes: z uniform on [-1, 1],
     /// azimuth uniform).
     Vec3 unitVector();
+    /// A rotation uniformly distributed over SO(3) (Haar measure): a unit quaternion from
+    /// four standard normal deviates, normalised (Shoemake, Graphics Gems III, 1992).
+    Quat rotation();
 
 private:
     std::mt19937_64 m_engine;

@@ -33,7 +33,8 @@ inline Quat rotatedBy(const Quat& q, const Vec3& omega, Real dt) {
 
 void Simulation::integrateBodies() {
     const Real dt = m_dt, alpha = m_settings.damping;
-    const Vec3 g = m_settings.gravity;
+    const Vec3 freeGravity = m_settings.dampGravity ? Vec3::Zero() : m_settings.gravity;
+    const Vec3 dampedGravity = m_settings.dampGravity ? m_settings.gravity : Vec3::Zero();
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
     parallelFor(m_settings.threads, n, [&](std::int64_t i) {
@@ -51,11 +52,13 @@ void Simulation::integrateBodies() {
         case Motion::Free:
             break;
         }
-        // Translation: gravity is added after damping, so it is not damped.
+        // Translation: by default gravity is added after damping, so it is not damped and a
+        // free fall is exact; with dampGravity it is part of the damped unbalanced force, so a
+        // body resting under gravity has no damping force left to chatter (docs/engine.md).
         const Real invMass = b.inverseMass[i];
-        Vec3 force = b.contactForce[i] + b.appliedForce[i];
-        dampComponents(force, b.velocity[i], force * invMass + g, alpha, dt);
-        b.velocity[i] += (force * invMass + g) * dt;
+        Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * dampedGravity;
+        dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
+        b.velocity[i] += (force * invMass + freeGravity) * dt;
         b.position[i] += b.velocity[i] * dt;
 
         Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];

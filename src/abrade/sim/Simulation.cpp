@@ -18,13 +18,32 @@ Simulation::Simulation(const SimulationSettings& settings) : m_settings(settings
 
 MaterialId Simulation::addMaterial(const Material& material) {
     m_materials.push_back(material);
+    mixPairParams();
+    return MaterialId(m_materials.size() - 1);
+}
+
+void Simulation::mixPairParams() {
     const std::size_t n = m_materials.size();
     m_pairParams.assign(n * n, PairParams{});
     for (std::size_t a = 0; a < n; ++a)
         for (std::size_t b = 0; b < n; ++b)
             if (!(m_materials[a].rigid && m_materials[b].rigid))
                 m_pairParams[a * n + b] = mixMaterials(m_materials[a], m_materials[b]);
-    return MaterialId(n - 1);
+}
+
+void Simulation::setFriction(MaterialId material, Real friction) {
+    if (!(friction >= 0 && std::isfinite(friction)))
+        throw std::invalid_argument("friction must be finite and >= 0");
+    m_materials.at(material).friction = friction;
+    mixPairParams();
+}
+
+void Simulation::setGravity(const Vec3& gravity) {
+    m_settings.gravity = gravity;
+}
+
+void Simulation::setDampGravity(bool damped) {
+    m_settings.dampGravity = damped;
 }
 
 BodyId Simulation::addBody(const BodyDescription& d) {
@@ -155,10 +174,16 @@ void Simulation::addContactStiffness(std::vector<Real>& stiffness, std::vector<R
 
 Real Simulation::criticalTimeStep() const {
     Real critical = std::numeric_limits<Real>::infinity();
-    for (std::size_t s = 0; s < m_spheres.size(); ++s) {
-        const Material& m = m_materials[m_spheres.material[s]];
-        critical = std::min(critical, rayleighTimeStep(m_spheres.geometry[s].radius, m.shearModulus,
-                                                       m.poisson, m.density));
+    // Before contacts exist the Rayleigh step bounds the first impacts. It is taken for the
+    // volume-equivalent sphere of each body, not for its smallest member: the member of a rigid
+    // clump does not vibrate on its own, the whole clump's mass loads its contacts
+    // (docs/engine.md, "Time step"). For a lone sphere the two are the same.
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+        const Material& m = m_materials[m_spheres.material[m_bodies.firstSphere[b]]];
+        const Real equivalentRadius =
+            std::cbrt(3 * m_bodies.mass[b] / (4 * std::numbers::pi * m.density));
+        critical = std::min(
+            critical, rayleighTimeStep(equivalentRadius, m.shearModulus, m.poisson, m.density));
     }
     // Contact-based estimate √(m/K), √(I/K_rot) from the current contact stiffnesses
     // k_n = 2E*√(R*δ), k_s = 8G*√(R*δ) (physics.md §4): Hertz stiffness grows with force,

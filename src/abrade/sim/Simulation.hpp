@@ -42,6 +42,16 @@ public:
 
     /// Adds a material; walls and bodies refer to it by the returned id.
     MaterialId addMaterial(const Material& material);
+    /// Changes the friction coefficient of a material (e.g. reduced friction while a sample
+    /// settles); the pair table is re-mixed, contact histories are kept and capped by the new
+    /// value at the next step. Throws std::invalid_argument for a bad id or value.
+    void setFriction(MaterialId material, Real friction);
+    /// Changes the gravitational acceleration, m/s² (gravity on while a sample settles, off
+    /// in the triaxial stages: physics.md §2).
+    void setGravity(const Vec3& gravity);
+    /// Sets SimulationSettings::dampGravity (sample preparation damps gravity so that the
+    /// deposited sample can come to rest).
+    void setDampGravity(bool damped);
     /// Adds a rigid body (a clump of member spheres) and returns its id.
     BodyId addBody(const BodyDescription& body);
     /// Adds a lone sphere body of the material's density.
@@ -75,6 +85,8 @@ public:
     std::int64_t stepCount() const { return m_stepCount; }
     /// The time step in use (s); estimated on the first step when automatic.
     Real timeStep();
+    /// The time step of the last step taken (s); 0 before the first.
+    Real currentTimeStep() const { return m_dt; }
     /// The critical time step estimate of the current state (before the safety factor), s.
     Real criticalTimeStep() const;
     /// Current whole-simulation figures.
@@ -83,6 +95,10 @@ public:
     const BodyStore& bodies() const { return m_bodies; }
     /// The member spheres, all placed at the current body positions.
     const SphereStore& spheres();
+    /// The body of every sphere (no need to place the members for this).
+    std::span<const BodyId> sphereBodies() const { return m_spheres.body; }
+    /// The material of every sphere.
+    std::span<const MaterialId> sphereMaterials() const { return m_spheres.material; }
     const std::vector<PlaneWall>& planes() const { return m_planes; }
     /// The mesh walls (vertices, velocities, the forces of the last step).
     const std::vector<MeshWall>& meshes() const { return m_meshes; }
@@ -108,6 +124,8 @@ private:
     void updateMemberSpheres();
     void rebuildContactsIfNeeded();
 
+    /// Fills m_pairParams from m_materials.
+    void mixPairParams();
     void placeMembers(std::int64_t body);
     void placeAllMembers();
     void prepare();

@@ -9,8 +9,13 @@ namespace abrade {
 
 /// Settings fixed when a Simulation is created.
 struct SimulationSettings {
-    Vec3 gravity = Vec3::Zero();       ///< m/s², not damped (physics.md §2)
-    Real damping = 0;                  ///< local damping α in [0, 1) (physics.md §2)
+    Vec3 gravity = Vec3::Zero(); ///< m/s², not damped (physics.md §2)
+    Real damping = 0;            ///< local damping α in [0, 1) (physics.md §2)
+    /// Whether gravity is part of the unbalanced force that local damping scales. false
+    /// (physics.md §2): a free fall is exact, but a body resting under gravity chatters, since
+    /// its contact force α·mg is damped against the sign of a vanishing velocity. true (PFC's
+    /// convention): rest is exact, a free fall runs at (1 − α) g. docs/engine.md.
+    bool dampGravity = false;
     Real skin = 0;                     ///< Verlet skin, m; 0: a tenth of the smallest sphere radius
     std::optional<Real> fixedTimeStep; ///< s; nullopt: automatic (physics.md §4)
     Real safetyFactor = 0.2;           ///< fraction of the critical step used when automatic

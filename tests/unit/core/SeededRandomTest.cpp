@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -67,6 +68,27 @@ TEST(SeededRandom, MomentsOfTheTransforms) {
     // Each of 7 bins: binomial, p = 1/7, standard deviation √(n p (1 − p)) ≈ 156.
     for (const int count : bins)
         EXPECT_NEAR(count, n / 7.0, 5 * std::sqrt(n / 7.0 * 6.0 / 7.0));
+}
+
+// Haar measure on SO(3): the mean rotation matrix is zero (each entry has variance 1/3), and
+// the rotation angle θ has density (1 − cos θ)/π, so E[cos θ] = −1/2 and E[cos² θ] = 1/2.
+TEST(SeededRandom, RotationsAreUniformOverSO3) {
+    SeededRandom random(11);
+    const int n = 100000;
+    Mat3 sum = Mat3::Zero();
+    Real sumCos = 0, sumCos2 = 0;
+    for (int i = 0; i < n; ++i) {
+        const Quat q = random.rotation();
+        ASSERT_NEAR(q.norm(), 1.0, 1e-14);
+        sum += q.toRotationMatrix();
+        const Real c = std::clamp(2 * q.w() * q.w() - 1, -1.0, 1.0); // cos θ
+        sumCos += c;
+        sumCos2 += c * c;
+    }
+    EXPECT_LT((sum / n).cwiseAbs().maxCoeff(), 5 * std::sqrt(1.0 / 3 / n));
+    // Var cos θ = E[cos²] − E[cos]² = 1/4; var of cos² is 1/8 (E[cos⁴] = 3/8).
+    EXPECT_NEAR(sumCos / n, -0.5, 5 * std::sqrt(0.25 / n));
+    EXPECT_NEAR(sumCos2 / n, 0.5, 5 * std::sqrt(0.125 / n));
 }
 
 } // namespace
