@@ -1,13 +1,14 @@
 #include "abrade/config/ExperimentLoader.hpp"
 
+#include "abrade/config/ExperimentFile.hpp"
+#include "abrade/config/MaterialSection.hpp"
+#include "abrade/config/SettingRanges.hpp"
 #include "abrade/config/TomlReader.hpp"
 #include "abrade/core/Error.hpp"
 #include "abrade/law/RayleighTimeStep.hpp"
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <iterator>
 #include <limits>
 
 namespace abrade {
@@ -18,73 +19,6 @@ namespace {
 constexpr Real kDefaultSkinFraction = 0.1;
 /// Seed used when [simulation] gives none.
 constexpr std::uint64_t kDefaultSeed = 1;
-
-/// Admissible Poisson ratios of an isotropic elastic solid, (-1, 0.5).
-const Interval kPoissonRange{-1, 0.5, false, false};
-/// Admissible local damping coefficients, [0, 1): alpha = 1 would cancel all unbalanced force.
-const Interval kDampingRange{0, 1, true, false};
-/// Admissible safety factors on the critical step, (0, 1].
-const Interval kSafetyRange{0, 1, false, true};
-
-/// "'granite', 'steel'": the names a material key may take.
-std::string materialNames(const std::vector<MaterialConfig>& materials) {
-    std::string names;
-    for (const MaterialConfig& material : materials) {
-        names += fmt::format("{}'{}'", names.empty() ? "" : ", ", material.name);
-    }
-    return names;
-}
-
-/// The MaterialId named by the string `key` of `section`.
-MaterialId materialByName(const TomlReader& section, std::string_view key,
-                          const std::vector<MaterialConfig>& materials) {
-    const std::string name = section.string(key);
-    for (std::size_t i = 0; i < materials.size(); ++i) {
-        if (materials[i].name == name) {
-            return static_cast<MaterialId>(i);
-        }
-    }
-    section.fail(key, fmt::format("expected the name of a [[material]] (one of: {}), found '{}'",
-                                  materialNames(materials), name));
-}
-
-/// [[material]], one or more.
-std::vector<MaterialConfig> parseMaterials(const TomlReader& root) {
-    std::vector<MaterialConfig> materials;
-    std::vector<TomlReader> entries = root.tables(
-        "material", {"name", "rigid", "friction", "shear_modulus", "poisson_ratio", "density"});
-    for (std::size_t i = 0; i < entries.size(); ++i) {
-        const TomlReader& entry = entries[i];
-        MaterialConfig material;
-        material.name = entry.string("name");
-        for (std::size_t j = 0; j < i; ++j) {
-            if (materials[j].name == material.name) {
-                entry.fail("name", fmt::format("expected a name no other [[material]] has, found "
-                                               "'{}', already the name of material[{}] (line {})",
-                                               material.name, j, entries[j].line("name")));
-            }
-        }
-        material.friction = entry.real("friction", Interval::nonNegative());
-        if (entry.optionalBoolean("rigid").value_or(false)) {
-            // A rigid material only bounds walls, whose contacts take their stiffness from the
-            // sphere (physics.md §1): elastic keys would be ignored, so they are refused.
-            for (const std::string_view key : {"shear_modulus", "poisson_ratio", "density"}) {
-                if (entry.has(key)) {
-                    entry.fail(key, "expected no elastic property on a rigid material (rigid = "
-                                    "true takes only 'friction'), found one");
-                }
-            }
-        } else {
-            ElasticProperties elastic;
-            elastic.shearModulus = entry.real("shear_modulus", Interval::positive());
-            elastic.poissonRatio = entry.real("poisson_ratio", kPoissonRange);
-            elastic.density = entry.real("density", Interval::positive());
-            material.elastic = elastic;
-        }
-        materials.push_back(std::move(material));
-    }
-    return materials;
-}
 
 /// [box].
 BoxConfig parseBox(const TomlReader& root, const std::vector<MaterialConfig>& materials) {
@@ -234,42 +168,11 @@ OutputConfig parseOutput(const TomlReader& root) {
 } // namespace
 
 ExperimentConfig loadExperiment(const std::filesystem::path& path) {
-    const std::string sourceName = path.string();
-    std::error_code error;
-    if (!std::filesystem::exists(path, error)) {
-        throw InputError(fmt::format("{}: cannot read the experiment file: no such file "
-                                     "(expected an existing TOML file)",
-                                     sourceName));
-    }
-    if (std::filesystem::is_directory(path, error)) {
-        throw InputError(fmt::format("{}: cannot read the experiment file: it is a directory "
-                                     "(expected a TOML file)",
-                                     sourceName));
-    }
-    std::ifstream file(path, std::ios::binary);
-    if (!file.is_open()) {
-        throw InputError(fmt::format("{}: cannot open the experiment file (expected a readable "
-                                     "TOML file; check its permissions)",
-                                     sourceName));
-    }
-    const std::string contents{std::istreambuf_iterator<char>(file),
-                               std::istreambuf_iterator<char>()};
-    if (file.bad()) {
-        throw InputError(
-            fmt::format("{}: cannot read the experiment file (a read error)", sourceName));
-    }
-    return parseExperiment(contents, sourceName);
+    return parseExperiment(readExperimentFile(path), path.string());
 }
 
 ExperimentConfig parseExperiment(std::string_view text, const std::string& sourceName) {
-    toml::table document;
-    try {
-        document = toml::parse(text, std::string_view(sourceName));
-    } catch (const toml::parse_error& error) {
-        throw InputError(fmt::format("{}: invalid TOML: {}",
-                                     sourceLocation(sourceName, error.source().begin),
-                                     error.description()));
-    }
+    const toml::table document = parseToml(text, sourceName);
     const TomlReader root(document, "", sourceName,
                           {"simulation", "material", "box", "particles", "output"});
     ExperimentConfig config;

@@ -1,0 +1,250 @@
+#include "abrade/config/TriaxialExperimentLoader.hpp"
+
+#include "abrade/config/ExperimentFile.hpp"
+#include "abrade/config/MaterialSection.hpp"
+#include "abrade/config/SettingRanges.hpp"
+#include "abrade/config/TomlReader.hpp"
+#include "abrade/core/Error.hpp"
+
+#include <fmt/format.h>
+
+#include <limits>
+
+namespace abrade {
+
+namespace {
+
+/// Admissible fractions with both ends excluded, (0, 1).
+const Interval kOpenFraction{0, 1, false, false};
+/// The name of the built-in grading, the default of particles.grading.
+constexpr std::string_view kEn13450Name = "EN 13450 31.5/50 A";
+
+/// [run].
+RunConfig parseRun(const TomlReader& root) {
+    RunConfig run;
+    const std::optional<TomlReader> section =
+        root.optionalTable("run", {"safety_factor", "damping", "threads", "skin", "seed"});
+    if (!section) return run;
+    run.safetyFactor =
+        section->optionalReal("safety_factor", kSafetyRange).value_or(run.safetyFactor);
+    run.damping = section->optionalReal("damping", kDampingRange).value_or(run.damping);
+    if (const auto threads = section->optionalInteger("threads", 1, 1024))
+        run.threads = int(*threads);
+    run.skin = section->optionalReal("skin", Interval::positive());
+    run.seed = std::uint64_t(section->optionalInteger("seed", 0).value_or(std::int64_t(run.seed)));
+    return run;
+}
+
+/// particles.grading: the built-in name, or a table of sieves (apertures in mm) and bands.
+GradingTable parseGrading(const TomlReader& particles) {
+    const toml::node* node = particles.find("grading");
+    if (node == nullptr) return en13450Ballast31_5to50A();
+    if (const auto* name = node->as_string()) {
+        if (name->get() != kEn13450Name) {
+            particles.fail("grading", fmt::format("expected \"{}\" or a table {{ name, sieves, "
+                                                  "bands }}, found \"{}\"",
+                                                  kEn13450Name, name->get()));
+        }
+        return en13450Ballast31_5to50A();
+    }
+    const TomlReader table = particles.table("grading", {"name", "sieves", "bands"});
+    GradingTable grading;
+    grading.name = table.string("name");
+    const toml::array& sieves = table.array("sieves");
+    for (std::size_t i = 0; i < sieves.size(); ++i) {
+        const std::string path = fmt::format("{}[{}]", table.keyPath("sieves"), i);
+        const toml::array& row = table.arrayAt(sieves[i], path, 3);
+        const Real aperture = table.realAt(row[0], path + "[0]", Interval::positive());
+        const Real low = table.realAt(row[1], path + "[1]", {0, 100, true, true});
+        const Real high = table.realAt(row[2], path + "[2]", {0, 100, true, true});
+        grading.sieves.push_back(SieveLimit{aperture * 1e-3, low, high});
+    }
+    if (table.has("bands")) {
+        const toml::array& bands = table.array("bands");
+        for (std::size_t i = 0; i < bands.size(); ++i) {
+            const std::string path = fmt::format("{}[{}]", table.keyPath("bands"), i);
+            const toml::array& row = table.arrayAt(bands[i], path, 3);
+            grading.bands.push_back(
+                BandRequirement{table.realAt(row[0], path + "[0]", Interval::positive()) * 1e-3,
+                                table.realAt(row[1], path + "[1]", Interval::positive()) * 1e-3,
+                                table.realAt(row[2], path + "[2]", {0, 100, true, true})});
+        }
+    }
+    try {
+        validateGradingTable(grading);
+    } catch (const InputError& error) {
+        table.fail("sieves", fmt::format("expected a valid grading table: {}", error.what()));
+    }
+    return grading;
+}
+
+/// [particles].
+GradedParticlesConfig parseParticles(const TomlReader& root,
+                                     const std::vector<MaterialConfig>& materials,
+                                     const std::filesystem::path& folder) {
+    const TomlReader section =
+        root.table("particles", {"template", "material", "grading", "count", "mass"});
+    GradedParticlesConfig particles;
+    const std::filesystem::path file = section.string("template");
+    particles.templateFile = file.is_absolute() ? file : folder / file;
+    particles.material = materialByName(section, "material", materials);
+    if (!materials[particles.material].elastic) {
+        section.fail("material", fmt::format("expected a deformable material, found the rigid "
+                                             "material '{}'",
+                                             materials[particles.material].name));
+    }
+    particles.grading = parseGrading(section);
+    if (section.has("count") == section.has("mass")) {
+        section.fail(section.has("count") ? "mass" : "count",
+                     "expected exactly one of 'count' (number of clumps) and 'mass' (kg)");
+    }
+    if (section.has("count"))
+        particles.count =
+            std::int32_t(section.integer("count", 1, std::numeric_limits<std::int32_t>::max()));
+    else
+        particles.mass = section.real("mass", Interval::positive());
+    return particles;
+}
+
+/// [sample] (all keys optional: the defaults are the paper's cell).
+SampleConfig parseSample(const TomlReader& root) {
+    SampleConfig sample;
+    const TomlReader section =
+        root.table("sample", {"diameter", "height", "gravity", "deposition_friction",
+                              "platen_speed", "seating_stress", "rest_ratio", "max_settle_time"});
+    auto read = [&](std::string_view key, Real& value, const Interval& range) {
+        value = section.optionalReal(key, range).value_or(value);
+    };
+    read("diameter", sample.diameter, Interval::positive());
+    read("height", sample.height, Interval::positive());
+    read("gravity", sample.gravity, Interval::positive());
+    sample.depositionFriction =
+        section.optionalReal("deposition_friction", Interval::nonNegative());
+    read("platen_speed", sample.platenSpeed, Interval::positive());
+    read("seating_stress", sample.seatingStress, Interval::positive());
+    read("rest_ratio", sample.restRatio, kOpenFraction);
+    read("max_settle_time", sample.maxSettleTime, Interval::positive());
+    return sample;
+}
+
+/// [cell] (optional; platen and membrane default to the particle material).
+CellConfig parseCell(const TomlReader& root, const std::vector<MaterialConfig>& materials,
+                     MaterialId particleMaterial) {
+    CellConfig cell;
+    cell.platenMaterial = cell.membraneMaterial = particleMaterial;
+    const std::optional<TomlReader> section = root.optionalTable(
+        "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material"});
+    if (!section) return cell;
+    cell.membraneAround = int(section->optionalInteger("membrane_around", 8, 4096).value_or(48));
+    cell.membraneRows = int(section->optionalInteger("membrane_rows", 1, 4096).value_or(45));
+    if (section->has("platen_material"))
+        cell.platenMaterial = materialByName(*section, "platen_material", materials);
+    if (section->has("membrane_material"))
+        cell.membraneMaterial = materialByName(*section, "membrane_material", materials);
+    return cell;
+}
+
+/// Fails at `key` of `entry` if `name` is already in `names`.
+void requireUniqueName(const TomlReader& entry, const std::vector<std::string>& names,
+                       const std::string& name, std::string_view what) {
+    for (const std::string& other : names) {
+        if (other == name)
+            entry.fail("name", fmt::format("expected a name no other {} has, found '{}' again",
+                                           what, name));
+    }
+}
+
+/// [[stage]] (optional: without stages the experiment only makes the sample).
+std::vector<IsotropicStageConfig> parseStages(const TomlReader& root) {
+    std::vector<IsotropicStageConfig> stages;
+    if (!root.has("stage")) return stages;
+    std::vector<std::string> names;
+    for (const TomlReader& entry : root.tables(
+             "stage", {"name", "type", "pressure", "stress_tolerance", "rest_ratio", "max_time"})) {
+        IsotropicStageConfig stage;
+        stage.name = entry.string("name");
+        requireUniqueName(entry, names, stage.name, "[[stage]]");
+        names.push_back(stage.name);
+        if (const std::string type = entry.string("type"); type != "isotropic")
+            entry.fail("type", fmt::format("expected \"isotropic\", found \"{}\"", type));
+        stage.pressure = entry.real("pressure", Interval::positive());
+        stage.stressTolerance = entry.optionalReal("stress_tolerance", {0, 0.5, false, false})
+                                    .value_or(stage.stressTolerance);
+        stage.restRatio = entry.optionalReal("rest_ratio", kOpenFraction).value_or(stage.restRatio);
+        stage.maxTime =
+            entry.optionalReal("max_time", Interval::positive()).value_or(stage.maxTime);
+        stages.push_back(std::move(stage));
+    }
+    return stages;
+}
+
+/// [[test]] (optional).
+std::vector<ShearTestConfig> parseTests(const TomlReader& root,
+                                        const std::vector<IsotropicStageConfig>& stages) {
+    std::vector<ShearTestConfig> tests;
+    if (!root.has("test")) return tests;
+    std::vector<std::string> names;
+    for (const TomlReader& entry :
+         root.tables("test", {"name", "from", "stress_controlled_ratio", "deviator_rate",
+                              "axial_strain_rate", "final_axial_strain", "output_interval"})) {
+        ShearTestConfig test;
+        test.name = entry.string("name");
+        requireUniqueName(entry, names, test.name, "[[test]]");
+        names.push_back(test.name);
+        const std::string from = entry.string("from");
+        std::size_t index = 0;
+        while (index < stages.size() && stages[index].name != from)
+            ++index;
+        if (index == stages.size())
+            entry.fail("from", fmt::format("expected the name of a [[stage]], found '{}'", from));
+        test.fromStage = index;
+        test.stressControlledRatio =
+            entry.optionalReal("stress_controlled_ratio", Interval::nonNegative()).value_or(0);
+        if (test.stressControlledRatio > 0)
+            test.deviatorRate = entry.real("deviator_rate", Interval::positive());
+        test.axialStrainRate = entry.optionalReal("axial_strain_rate", Interval::positive())
+                                   .value_or(test.axialStrainRate);
+        test.finalAxialStrain =
+            entry.optionalReal("final_axial_strain", kOpenFraction).value_or(test.finalAxialStrain);
+        test.outputInterval =
+            entry.optionalReal("output_interval", kOpenFraction).value_or(test.outputInterval);
+        tests.push_back(std::move(test));
+    }
+    return tests;
+}
+
+/// [output].
+TriaxialOutputConfig parseOutput(const TomlReader& root) {
+    const TomlReader section = root.table("output", {"directory", "vtk"});
+    TriaxialOutputConfig output;
+    output.directory = section.string("directory");
+    output.vtk = section.optionalBoolean("vtk").value_or(true);
+    return output;
+}
+
+} // namespace
+
+TriaxialExperimentConfig loadTriaxialExperiment(const std::filesystem::path& path) {
+    return parseTriaxialExperiment(readExperimentFile(path), path.string(), path.parent_path());
+}
+
+TriaxialExperimentConfig parseTriaxialExperiment(std::string_view text,
+                                                 const std::string& sourceName,
+                                                 const std::filesystem::path& folder) {
+    const toml::table document = parseToml(text, sourceName);
+    const TomlReader root(
+        document, "", sourceName,
+        {"run", "material", "particles", "sample", "cell", "stage", "test", "output"});
+    TriaxialExperimentConfig config;
+    config.run = parseRun(root);
+    config.materials = parseMaterials(root);
+    config.particles = parseParticles(root, config.materials, folder);
+    config.sample = parseSample(root);
+    config.cell = parseCell(root, config.materials, config.particles.material);
+    config.stages = parseStages(root);
+    config.tests = parseTests(root, config.stages);
+    config.output = parseOutput(root);
+    return config;
+}
+
+} // namespace abrade

@@ -1,0 +1,148 @@
+// The triaxial experiment file: defaults of the paper's cell, the grading table, stages and
+// tests resolved by name, and each defect reported at its key.
+
+#include "abrade/config/TriaxialExperimentLoader.hpp"
+
+#include "support/InputErrorMessage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace abrade {
+namespace {
+
+using test::inputErrorMessage;
+
+const std::string kMinimal = R"(
+[[material]]
+name = "ballast"
+shear_modulus = 28e9
+poisson_ratio = 0.25
+friction = 0.5
+density = 2650
+
+[[material]]
+name = "latex"
+friction = 0.0
+rigid = true
+
+[particles]
+template = "ballast.clump.txt"
+material = "ballast"
+count = 700
+
+[sample]
+
+[output]
+directory = "out/t"
+)";
+
+TriaxialExperimentConfig parse(const std::string& text) {
+    return parseTriaxialExperiment(text, "t.toml", "/data/experiments");
+}
+
+TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
+    const TriaxialExperimentConfig c = parse(kMinimal);
+    EXPECT_EQ(c.particles.templateFile,
+              std::filesystem::path("/data/experiments/ballast.clump.txt"));
+    EXPECT_EQ(c.particles.count.value(), 700);
+    EXPECT_FALSE(c.particles.mass);
+    EXPECT_EQ(c.particles.grading.name, en13450Ballast31_5to50A().name);
+    EXPECT_EQ(c.sample.diameter, 0.3);
+    EXPECT_EQ(c.sample.height, 0.45);
+    EXPECT_EQ(c.cell.membraneAround * c.cell.membraneRows * 2, 4320);
+    EXPECT_EQ(c.cell.platenMaterial, 0);
+    EXPECT_EQ(c.cell.membraneMaterial, 0);
+    EXPECT_EQ(c.run.damping, 0.7);
+    EXPECT_TRUE(c.stages.empty());
+    EXPECT_TRUE(c.tests.empty());
+}
+
+TEST(TriaxialExperimentLoader, ReadsStagesTestsAndACustomGrading) {
+    const TriaxialExperimentConfig c = parse(kMinimal + R"(
+[cell]
+membrane_material = "latex"
+
+[[stage]]
+name = "iso30"
+type = "isotropic"
+pressure = 30e3
+
+[[stage]]
+name = "iso60"
+type = "isotropic"
+pressure = 60e3
+
+[[test]]
+name = "shear60"
+from = "iso60"
+stress_controlled_ratio = 0.8
+deviator_rate = 1e5
+final_axial_strain = 0.05
+)");
+    ASSERT_EQ(c.stages.size(), 2u);
+    EXPECT_EQ(c.stages[1].pressure, 60e3);
+    ASSERT_EQ(c.tests.size(), 1u);
+    EXPECT_EQ(c.tests[0].fromStage, 1u);
+    EXPECT_EQ(c.tests[0].stressControlledRatio, 0.8);
+    EXPECT_EQ(c.tests[0].finalAxialStrain, 0.05);
+    EXPECT_EQ(c.tests[0].axialStrainRate, 0.05);
+    EXPECT_EQ(c.cell.membraneMaterial, 1);
+
+    std::string custom = kMinimal;
+    custom.replace(custom.find("count = 700"), 11,
+                   "mass = 50\ngrading = { name = \"mine\", sieves = [[20, 0, 5], [40, 40, 60], "
+                   "[60, 100, 100]] }");
+    const TriaxialExperimentConfig g = parse(custom);
+    EXPECT_EQ(g.particles.mass.value(), 50);
+    ASSERT_EQ(g.particles.grading.sieves.size(), 3u);
+    EXPECT_DOUBLE_EQ(g.particles.grading.sieves[1].aperture, 0.04);
+}
+
+struct Defect {
+    std::string from, to, expected;
+};
+
+TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
+    const Defect defects[] = {
+        {"count = 700", "count = 700\nmass = 3", "key 'particles.mass': expected exactly one"},
+        {"count = 700", "", "key 'particles.count': expected exactly one"},
+        {"material = \"ballast\"\ncount", "material = \"latex\"\ncount",
+         "key 'particles.material': expected a deformable material"},
+        {"[sample]", "[sample]\ndiameter = -1", "key 'sample.diameter'"},
+        {"[sample]", "[sample]\nrest_ratio = 1", "key 'sample.rest_ratio'"},
+        {"[sample]", "[sample]\nheigth = 0.4", "heigth"},
+        {"count = 700", "count = 700\ngrading = \"EN 13450\"", "key 'particles.grading'"},
+        {"count = 700",
+         "count = 700\ngrading = { name = \"x\", sieves = [[40, 50, 60], [20, 0, 5]] }",
+         "key 'particles.grading.sieves': expected a valid grading table"},
+        {"[sample]",
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 2e3\n[sample]",
+         "key 'stage[1].name': expected a name no other [[stage]] has"},
+        {"[sample]", "[[stage]]\nname = \"a\"\ntype = \"shear\"\npressure = 1e3\n[sample]",
+         "key 'stage[0].type': expected \"isotropic\""},
+        {"[sample]", "[[test]]\nname = \"t\"\nfrom = \"nowhere\"\n[sample]",
+         "key 'test[0].from': expected the name of a [[stage]], found 'nowhere'"},
+        {"[sample]",
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
+         "[[test]]\nname = \"t\"\nfrom = \"a\"\nstress_controlled_ratio = 0.5\n[sample]",
+         "key 'test[0].deviator_rate': missing"},
+        {"[sample]", "[cell]\nplaten_material = \"steel\"\n[sample]",
+         "key 'cell.platen_material': expected the name of a [[material]]"},
+    };
+    for (const Defect& d : defects) {
+        std::string text = kMinimal;
+        const std::size_t at = text.find(d.from);
+        ASSERT_NE(at, std::string::npos) << d.from;
+        text.replace(at, d.from.size(), d.to);
+        const std::string message = inputErrorMessage([&] { parse(text); });
+        EXPECT_NE(message.find("t.toml:"), std::string::npos) << message;
+        EXPECT_NE(message.find(d.expected), std::string::npos)
+            << "expected '" << d.expected << "' in: " << message;
+    }
+}
+
+} // namespace
+} // namespace abrade
