@@ -16,12 +16,16 @@ void registerClumpCommand(CLI::App& app);
 /// `abrade shape`: generates a synthetic ballast stone (ShapeCommand.cpp).
 void registerShapeCommand(CLI::App& app);
 
+/// `abrade sample`: makes the graded sample of a triaxial experiment (SampleCommand.cpp).
+void registerSampleCommand(CLI::App& app);
+
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
     registerRunCommand(app);
     registerBenchCommand(app);
     registerClumpCommand(app);
     registerShapeCommand(app);
+    registerSampleCommand(app);
 }
 
 } // namespace abrade::app

@@ -2,6 +2,7 @@
 
 #include "abrade/core/Error.hpp"
 #include "abrade/core/SeededRandom.hpp"
+#include "abrade/lab/MaterialConversion.hpp"
 #include "abrade/shape/ClumpTemplate.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
 
@@ -11,12 +12,6 @@
 #include <thread>
 
 namespace abrade {
-
-Material toMaterial(const MaterialConfig& c) {
-    if (!c.elastic) return Material{c.name, 0, 0, c.friction, 0, true};
-    return Material{c.name,     c.elastic->shearModulus, c.elastic->poissonRatio,
-                    c.friction, c.elastic->density,      false};
-}
 
 namespace {
 
@@ -29,12 +24,6 @@ SimulationSettings settingsOf(const SimulationConfig& c) {
     if (!c.fixedTimeStep) s.safetyFactor = c.safetyFactor;
     s.threads = c.threads ? *c.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     return s;
-}
-
-// A uniformly distributed random rotation (normalised 4D Gaussian).
-Quat randomOrientation(SeededRandom& rng) {
-    const Real w = rng.normal(), x = rng.normal(), y = rng.normal(), z = rng.normal();
-    return Quat(w, x, y, z).normalized();
 }
 
 } // namespace
@@ -66,7 +55,7 @@ std::unique_ptr<Simulation> buildBoxDrop(const ExperimentConfig& config,
         const Vec3 centre((ix + 0.5) * cell, (iy + 0.5) * cell, (iz + 0.5) * cell);
         const Real s = p.scaleMin == p.scaleMax ? p.scaleMin : rng.uniform(p.scaleMin, p.scaleMax);
         sim->addBody(placeClump(scaled(fit.shape, s), density, centre,
-                                randomOrientation(rng) * fit.bodyToInput, p.material));
+                                rng.rotation() * fit.bodyToInput, p.material));
     }
     const MaterialId wall = config.box.material;
     sim->addPlane(Vec3::Zero(), Vec3(0, 0, 1), wall);

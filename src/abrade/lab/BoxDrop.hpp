@@ -15,7 +15,4 @@ namespace abrade {
 std::unique_ptr<Simulation> buildBoxDrop(const ExperimentConfig& config,
                                          const std::string& sourceName);
 
-/// The Material of a material section (rigid materials have only friction).
-Material toMaterial(const MaterialConfig& config);
-
 } // namespace abrade

@@ -1,0 +1,58 @@
+/// `abrade sample EXPERIMENT.toml [--out DIR] [--threads N]`: makes the graded sample of a
+/// triaxial experiment and writes it to OUT/sample/: sample.md (the report), grading.csv
+/// (achieved curve and envelope), and a VTK frame of particles and cell walls. The file and
+/// the template are read and checked before anything is written.
+
+#include "Commands.hpp"
+
+#include "abrade/config/TriaxialExperimentLoader.hpp"
+#include "abrade/io/AtomicFile.hpp"
+#include "abrade/io/SimulationFrame.hpp"
+#include "abrade/lab/SamplePreparation.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+
+namespace abrade::app {
+
+namespace {
+
+struct SampleOptions {
+    std::string experiment;
+    std::string outDir; ///< overrides output.directory when given
+    int threads = 0;    ///< overrides run.threads when > 0
+};
+
+void makeSample(const SampleOptions& o) {
+    TriaxialExperimentConfig config = loadTriaxialExperiment(o.experiment);
+    if (o.threads > 0) config.run.threads = o.threads;
+    const std::filesystem::path out =
+        (o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir)) / "sample";
+    PreparedSample sample =
+        prepareSample(config, [](const std::string& line) { fmt::print(stderr, "{}\n", line); });
+
+    std::filesystem::create_directories(out);
+    writeGradingCsv(out / "grading.csv", sample.report.grading);
+    const Real r = sample.cell.radius;
+    writeSimulationFrame(*sample.sim, out / "particles.vtu", out / "walls.vtu",
+                         WallView{Vec3(0, 0, 0.5 * sample.report.height), 2.4 * r});
+    const std::string report = formatSampleReport(sample.report, config.particles.grading.name);
+    writeFileAtomically(out / "sample.md", report);
+    fmt::print("{}\n[sample] written to {}\n", report, out.string());
+}
+
+} // namespace
+
+void registerSampleCommand(CLI::App& app) {
+    auto options = std::make_shared<SampleOptions>();
+    CLI::App* cmd = app.add_subcommand("sample", "Make the graded sample of a triaxial experiment");
+    cmd->add_option("experiment", options->experiment, "triaxial experiment file (TOML)")
+        ->required();
+    cmd->add_option("--out", options->outDir, "output folder (default: output.directory)");
+    cmd->add_option("--threads", options->threads, "OpenMP threads (default: run.threads)")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([options] { makeSample(*options); });
+}
+
+} // namespace abrade::app

@@ -1,0 +1,108 @@
+#include "abrade/lab/CellServo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace abrade {
+
+namespace {
+
+/// Tangent normal stiffness of a Hertz contact, k_n = 1.5 F_n / δ (physics.md §1).
+Real normalStiffness(const ContactOutput& output) {
+    return output.overlap > 0 ? 1.5 * output.normalForce / output.overlap : 0;
+}
+
+Real clamp(Real value, Real cap) {
+    return std::clamp(value, -cap, cap);
+}
+
+} // namespace
+
+MembraneServo::MembraneServo(const TriaxialCell& cell, const ServoSettings& settings)
+    : m_cell(cell), m_settings(settings) {}
+
+void MembraneServo::updateGeometry(const Simulation& sim) {
+    const auto x = sim.meshVertices(m_cell.membrane);
+    const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
+    m_areaVectors.assign(x.size(), Vec3::Zero());
+    for (const auto& t : wall.mesh.triangles) {
+        // cylinderMesh orients its triangles with the right-hand normal outward.
+        const Vec3 third = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]) / 6;
+        for (const std::int32_t v : t)
+            m_areaVectors[std::size_t(v)] += third;
+    }
+    m_stiffness.assign(x.size(), 0);
+    const MeshContactList& contacts = sim.meshContacts();
+    for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
+        if (contacts.mesh(g) != m_cell.membrane) continue;
+        for (const MeshWallContact& c : contacts.contacts(g)) {
+            const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
+            const Real k = normalStiffness(c.output);
+            for (int corner = 0; corner < 3; ++corner)
+                m_stiffness[std::size_t(t[corner])] += c.barycentric[corner] * k;
+        }
+    }
+}
+
+const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
+    updateGeometry(sim);
+    const auto forces = sim.meshVertexForces(m_cell.membrane);
+    const Real dt = sim.currentTimeStep();
+    const std::size_t ringSize = std::size_t(m_cell.around);
+    const std::size_t topRing = std::size_t(m_cell.rows) * ringSize;
+    m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
+    for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
+        Vec3 n = m_areaVectors[v];
+        if (v < ringSize || v >= topRing) n.z() = 0; // end rings stay on the platens
+        const Real area = n.norm();
+        n /= area;
+        // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
+        const Real excess = forces[v].dot(n) - pressure * area;
+        const Real cap = m_settings.membraneMaxSpeed;
+        const Real speed = m_stiffness[v] > 0
+                               ? clamp(m_settings.relaxation * excess / (m_stiffness[v] * dt), cap)
+                               : -cap;
+        m_velocities[v] = speed * n;
+    }
+    return m_velocities;
+}
+
+MembraneStress MembraneServo::stress(const Simulation& sim) {
+    updateGeometry(sim);
+    const auto forces = sim.meshVertexForces(m_cell.membrane);
+    MembraneStress s;
+    Real force = 0, area = 0, sum = 0, sum2 = 0;
+    s.least = std::numeric_limits<Real>::infinity();
+    s.largest = -s.least;
+    for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
+        const Real a = m_areaVectors[v].norm();
+        const Real f = forces[v].dot(m_areaVectors[v] / a);
+        force += f;
+        area += a;
+        const Real local = f / a;
+        s.least = std::min(s.least, local);
+        s.largest = std::max(s.largest, local);
+        sum += local;
+        sum2 += local * local;
+    }
+    const Real n = Real(m_areaVectors.size());
+    s.mean = force / area;
+    s.deviation = std::sqrt(std::max(Real(0), sum2 / n - (sum / n) * (sum / n)));
+    return s;
+}
+
+Real topPlatenServoSpeed(const Simulation& sim, const TriaxialCell& cell, Real stress,
+                         const ServoSettings& settings) {
+    const ContactSet& walls = sim.wallContacts();
+    Real stiffness = 0;
+    for (std::size_t k = 0; k < walls.size(); ++k)
+        if (walls.second[k] == cell.top) stiffness += normalStiffness(walls.output[k]);
+    const Real cap = settings.platenMaxSpeed;
+    if (stiffness == 0) return -cap;
+    const Real excess = (platenStresses(sim, cell).second - stress) * platenArea(cell);
+    // Too much force: move up (+z); too little: down.
+    return clamp(settings.relaxation * excess / (stiffness * sim.currentTimeStep()), cap);
+}
+
+} // namespace abrade

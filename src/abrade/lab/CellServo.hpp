@@ -1,0 +1,64 @@
+#pragma once
+/// The servos of the triaxial cell: each membrane vertex moves along its normal until the
+/// particle force it carries balances its share of p·A; a platen moves until its force is
+/// σ·A (physics.md §7; gains and caps in docs/triaxial-cell.md).
+
+#include "abrade/lab/TriaxialCell.hpp"
+
+#include <vector>
+
+namespace abrade {
+
+/// Gains of the servos. A servo corrects a fraction `relaxation` of its force error per step
+/// through the stiffness of the contacts it carries: v = relaxation · ΔF / (k Δt), which is
+/// stable for relaxation < 1 (the contacts respond by k·v·Δt); |v| is capped.
+struct ServoSettings {
+    /// Fraction of the force error corrected per step, in (0, 1).
+    Real relaxation = 0.2;
+    /// Largest speed of a membrane vertex, m/s.
+    Real membraneMaxSpeed = 0.02;
+    /// Largest speed of a servo-controlled platen, m/s.
+    Real platenMaxSpeed = 0.02;
+};
+
+/// The membrane's stress as its vertices carry it.
+struct MembraneStress {
+    /// Total normal particle force on the membrane over its area, Pa.
+    Real mean = 0;
+    /// Least and largest normal stress of a single vertex (force over its third of the
+    /// adjacent facets' area), Pa, and their standard deviation.
+    Real least = 0, largest = 0, deviation = 0;
+};
+
+/// The membrane servo of one cell. Keeps per-vertex scratch; the Simulation owns the mesh.
+class MembraneServo {
+public:
+    MembraneServo(const TriaxialCell& cell, const ServoSettings& settings);
+
+    /// The servo velocity of every membrane vertex for confining pressure `pressure` (Pa),
+    /// from the forces and contacts of the last step: along the vertex normal (horizontal for
+    /// the end rings, which stay on the platens), magnitude relaxation · (F_c·n − p A_v) /
+    /// (k_v Δt) capped at membraneMaxSpeed, outward when the particles push harder than the
+    /// pressure. A vertex without contacts moves in at the cap.
+    const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
+
+    /// The normal stress the particles exert on the membrane (last step).
+    MembraneStress stress(const Simulation& sim);
+
+private:
+    void updateGeometry(const Simulation& sim);
+
+    TriaxialCell m_cell;
+    ServoSettings m_settings;
+    std::vector<Vec3> m_areaVectors; ///< Σ of a third of the adjacent facets' outward area vectors
+    std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
+    std::vector<Vec3> m_velocities;
+};
+
+/// The velocity (m/s along z) that brings the top platen's axial stress to `stress` (Pa):
+/// relaxation · (σ_measured − σ) A / (k Δt) with k the normal stiffness of its contacts,
+/// capped at platenMaxSpeed; downward at the cap while it touches nothing.
+Real topPlatenServoSpeed(const Simulation& sim, const TriaxialCell& cell, Real stress,
+                         const ServoSettings& settings);
+
+} // namespace abrade

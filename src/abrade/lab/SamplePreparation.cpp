@@ -1,0 +1,233 @@
+#include "abrade/lab/SamplePreparation.hpp"
+
+#include "abrade/core/Error.hpp"
+#include "abrade/io/ClumpTemplateFile.hpp"
+#include "abrade/lab/DepositionPacking.hpp"
+#include "abrade/lab/MaterialConversion.hpp"
+#include "abrade/shape/ParticleShape.hpp"
+#include "abrade/sim/ClumpPlacement.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+namespace abrade {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Steps between two looks at the state while a phase runs (the stats cost O(bodies)).
+constexpr std::int64_t kCheckInterval = 200;
+/// Gap between the deposited packing and the top platen at the start, m.
+constexpr Real kPlatenGap = 2e-3;
+/// The platen approaches the sample this many times faster than it compacts it.
+constexpr Real kApproachFactor = 10;
+/// Seconds between two progress lines.
+constexpr auto kProgressEvery = std::chrono::seconds(5);
+
+/// Runs a settling phase and reports progress; each phase has its own name in messages.
+class PhaseRunner {
+public:
+    PhaseRunner(Simulation& sim, const TriaxialCell& cell, const ProgressSink& progress)
+        : m_sim(sim), m_cell(cell), m_progress(progress) {}
+
+    /// Steps until the mean unbalanced-force ratio is below `restRatio`; NumericalError after
+    /// `maxTime` of simulated time.
+    void settle(const std::string& phase, Real restRatio, Real maxTime) {
+        const Real end = m_sim.time() + maxTime;
+        while (true) {
+            m_sim.run(kCheckInterval);
+            const SimulationStats stats = m_sim.stats();
+            report(phase, stats);
+            if (stats.sphereContacts > 0 && stats.meanUnbalancedRatio < restRatio) return;
+            if (m_sim.time() > end)
+                throw NumericalError(fmt::format(
+                    "sample preparation, {}: the sample did not come to rest within {:.3g} s of "
+                    "simulated time (mean unbalanced-force ratio {:.3g}, expected < {:.3g}); "
+                    "raise sample.max_settle_time or sample.rest_ratio",
+                    phase, maxTime, stats.meanUnbalancedRatio, restRatio));
+        }
+    }
+
+    /// Lowers the top platen until the sample is `height` tall or the platen carries
+    /// `seatingStress`; it approaches at kApproachFactor × speed until it first touches.
+    void compact(Real height, Real speed, Real seatingStress, Real maxTime) {
+        const Real end = m_sim.time() + maxTime;
+        bool touching = false;
+        setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
+        while (cellHeight(m_sim, m_cell) > height) {
+            m_sim.run(kCheckInterval / 10);
+            const Real stress = platenStresses(m_sim, m_cell).second;
+            if (!touching && stress > 0) {
+                touching = true;
+                setCellMotion(m_sim, m_cell, -speed, {});
+            }
+            if (stress >= seatingStress) break;
+            report("compaction", m_sim.stats());
+            if (m_sim.time() > end)
+                throw NumericalError(fmt::format(
+                    "sample preparation, compaction: the top platen did not reach the height "
+                    "{:.4g} m or the seating stress {:.4g} Pa within {:.3g} s (height {:.4g} m)",
+                    height, seatingStress, maxTime, cellHeight(m_sim, m_cell)));
+        }
+        setCellMotion(m_sim, m_cell, 0, {});
+    }
+
+private:
+    void report(const std::string& phase, const SimulationStats& stats) {
+        const auto now = Clock::now();
+        if (now - m_last < kProgressEvery) return;
+        m_last = now;
+        m_progress(fmt::format("[sample] {}: t = {:.4f} s, step {} (dt {:.3g} s), unbalanced "
+                               "{:.3g}, kinetic {:.3g} J, height {:.4f} m, top stress {:.3g} Pa",
+                               phase, m_sim.time(), m_sim.stepCount(), m_sim.currentTimeStep(),
+                               stats.meanUnbalancedRatio, stats.kineticEnergy,
+                               cellHeight(m_sim, m_cell), platenStresses(m_sim, m_cell).second));
+    }
+
+    Simulation& m_sim;
+    const TriaxialCell& m_cell;
+    const ProgressSink& m_progress;
+    Clock::time_point m_last = Clock::now();
+};
+
+} // namespace
+
+SimulationSettings runSettings(const RunConfig& run) {
+    SimulationSettings s;
+    s.damping = run.damping;
+    s.safetyFactor = run.safetyFactor;
+    s.skin = run.skin.value_or(0);
+    s.threads = run.threads ? *run.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    return s;
+}
+
+Real coordinationNumber(const Simulation& sim) {
+    const ContactSet& contacts = sim.sphereContacts();
+    const std::span<const BodyId> body = sim.sphereBodies();
+    std::vector<std::uint64_t> pairs;
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        if (contacts.output[k].overlap <= 0) continue;
+        const auto a = std::uint32_t(body[contacts.first[k]]);
+        const auto b = std::uint32_t(body[contacts.second[k]]);
+        pairs.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+    std::sort(pairs.begin(), pairs.end());
+    const auto distinct = std::unique(pairs.begin(), pairs.end()) - pairs.begin();
+    return sim.bodies().size() == 0 ? 0 : 2.0 * Real(distinct) / Real(sim.bodies().size());
+}
+
+Real solidVolume(const Simulation& sim) {
+    const BodyStore& bodies = sim.bodies();
+    Real volume = 0;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+        const MaterialId m = sim.sphereMaterials()[std::size_t(bodies.firstSphere[b])];
+        volume += bodies.mass[b] / sim.materials()[m].density;
+    }
+    return volume;
+}
+
+PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress) {
+    const auto start = Clock::now();
+    const GradedParticlesConfig& particles = config.particles;
+    const SampleConfig& sample = config.sample;
+    const ClumpTemplate unit = loadClumpTemplate(particles.templateFile);
+    const Real density = config.materials[particles.material].elastic->density;
+
+    SampleReport report;
+    report.unitSieveSize = measureShape(unit.spheres).sieveSize;
+    const std::vector<Real> scales =
+        particles.count
+            ? drawGradingScales(particles.grading, report.unitSieveSize,
+                                std::size_t(*particles.count), config.run.seed)
+            : drawGradingScalesForMass(particles.grading, report.unitSieveSize, unit.volume,
+                                       density, *particles.mass, config.run.seed);
+    report.grading = checkGrading(particles.grading, report.unitSieveSize, scales);
+    std::vector<ClumpTemplate> shapes;
+    shapes.reserve(scales.size());
+    for (const Real s : scales)
+        shapes.push_back(scaled(unit, s));
+
+    // Placement draws from its own stream so that it does not shift when the scale draw
+    // changes its use of random numbers.
+    SeededRandom random(config.run.seed ^ 0x9E3779B97F4A7C15ull);
+    const Real radius = 0.5 * sample.diameter;
+    const std::vector<ClumpPose> poses = depositInCylinder(shapes, radius, random);
+    progress(fmt::format("[sample] {} clumps deposited in the cylinder ({:.1f} s)", poses.size(),
+                         std::chrono::duration<double>(Clock::now() - start).count()));
+
+    PreparedSample result;
+    result.sim = std::make_unique<Simulation>(runSettings(config.run));
+    Simulation& sim = *result.sim;
+    for (const MaterialConfig& m : config.materials)
+        sim.addMaterial(toMaterial(m));
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+        sim.addBody(placeClump(shapes[i], density, poses[i].position, poses[i].orientation,
+                               particles.material));
+        report.mass += density * shapes[i].volume;
+        for (const Sphere& s : shapes[i].spheres) {
+            const Real top = (poses[i].position + poses[i].orientation * s.centre).z() + s.radius;
+            report.depositedHeight = std::max(report.depositedHeight, top);
+        }
+    }
+    report.count = shapes.size();
+    result.cell = addTriaxialCell(sim, radius, report.depositedHeight + kPlatenGap,
+                                  config.cell.membraneAround, config.cell.membraneRows,
+                                  config.cell.platenMaterial, config.cell.membraneMaterial);
+    progress(fmt::format("[sample] {} spheres, time step {:.3g} s, deposited height {:.4f} m",
+                         sim.spheres().size(), sim.timeStep(), report.depositedHeight));
+
+    PhaseRunner phases(sim, result.cell, progress);
+    const Real friction = config.materials[particles.material].friction;
+    sim.setGravity(Vec3(0, 0, -sample.gravity));
+    // Undamped gravity keeps a resting clump chattering at ±α·mg, so the sample would never
+    // come to rest; damped, the deposit settles exactly (docs/sample-preparation.md).
+    sim.setDampGravity(true);
+    sim.setFriction(particles.material, sample.depositionFriction.value_or(friction));
+    phases.settle("deposition", sample.restRatio, sample.maxSettleTime);
+    phases.compact(sample.height, sample.platenSpeed, sample.seatingStress, sample.maxSettleTime);
+    sim.setFriction(particles.material, friction);
+    phases.settle("settling at full friction", sample.restRatio, sample.maxSettleTime);
+    // The triaxial stages run without gravity (physics.md §2).
+    sim.setGravity(Vec3::Zero());
+    phases.settle("settling without gravity", sample.restRatio, sample.maxSettleTime);
+
+    report.height = cellHeight(sim, result.cell);
+    report.porosity = 1 - solidVolume(sim) / enclosedVolume(sim, result.cell);
+    report.coordination = coordinationNumber(sim);
+    report.topStress = platenStresses(sim, result.cell).second;
+    report.unbalancedRatio = sim.stats().meanUnbalancedRatio;
+    report.simulatedTime = sim.time();
+    report.steps = sim.stepCount();
+    report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    result.report = report;
+    return result;
+}
+
+std::string formatSampleReport(const SampleReport& r, const std::string& gradingName) {
+    std::string text = fmt::format(
+        "# Sample\n\n"
+        "| quantity | value |\n|---|---|\n"
+        "| particles | {} |\n| mass | {:.3f} kg |\n| template sieve size at scale 1 | {:.4g} mm |\n"
+        "| deposited height | {:.1f} mm |\n| height between platens | {:.1f} mm |\n"
+        "| porosity | {:.4f} |\n| coordination number | {:.3f} |\n"
+        "| top platen stress | {:.3g} Pa |\n| mean unbalanced-force ratio | {:.3g} |\n"
+        "| simulated time | {:.4f} s ({} steps) |\n| wall time | {:.1f} s |\n\n"
+        "## Grading ({}): {}\n\n| sieve (mm) | passing (%) | limits (%) | |\n|---|---|---|---|\n",
+        r.count, r.mass, r.unitSieveSize * 1e3, r.depositedHeight * 1e3, r.height * 1e3, r.porosity,
+        r.coordination, r.topStress, r.unbalancedRatio, r.simulatedTime, r.steps, r.wallSeconds,
+        gradingName, r.grading.ok() ? "inside the envelope" : "OUTSIDE the envelope");
+    for (const SieveCheck& s : r.grading.sieves)
+        text += fmt::format("| {:.1f} | {:.1f} | {:.0f}–{:.0f} | {} |\n", s.aperture * 1e3,
+                            s.passing, s.minPassing, s.maxPassing, s.ok ? "ok" : "out");
+    for (const BandCheck& b : r.grading.bands)
+        text += fmt::format("\nBetween {:.1f} and {:.1f} mm: {:.1f}% (at least {:.0f}%) {}\n",
+                            b.band.lowerAperture * 1e3, b.band.upperAperture * 1e3, b.percent,
+                            b.band.minPercent, b.ok ? "ok" : "out");
+    return text;
+}
+
+} // namespace abrade

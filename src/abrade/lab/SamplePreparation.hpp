@@ -1,0 +1,80 @@
+#pragma once
+/// Making a graded sample of clumps in the triaxial cell: deposition, settling under gravity,
+/// compaction by the top platen (docs/sample-preparation.md).
+
+#include "abrade/config/TriaxialExperiment.hpp"
+#include "abrade/lab/Grading.hpp"
+#include "abrade/lab/TriaxialCell.hpp"
+#include "abrade/shape/ClumpTemplate.hpp"
+#include "abrade/sim/Simulation.hpp"
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace abrade {
+
+/// What a prepared sample is, for the report.
+struct SampleReport {
+    /// Number of clumps.
+    std::size_t count = 0;
+    /// Total particle mass, kg.
+    Real mass = 0;
+    /// Sieve size of the template at scale 1, m.
+    Real unitSieveSize = 0;
+    /// Height of the packing placed by deposition before it settled, m.
+    Real depositedHeight = 0;
+    /// Distance between the platens at the end, m.
+    Real height = 0;
+    /// 1 − (solid volume)/(volume inside membrane and platens).
+    Real porosity = 0;
+    /// Mean number of clump–clump contacts per clump.
+    Real coordination = 0;
+    /// Axial stress on the top platen at the end, Pa.
+    Real topStress = 0;
+    /// Mean unbalanced-force ratio at the end.
+    Real unbalancedRatio = 0;
+    /// The drawn grading against its envelope.
+    GradingCheck grading;
+    /// Simulated time and steps of the whole preparation.
+    Real simulatedTime = 0;
+    std::int64_t steps = 0;
+    /// Wall-clock time of the whole preparation, s.
+    double wallSeconds = 0;
+};
+
+/// A sample in its cell: the simulation (gravity off, the particles' own friction, platens
+/// at rest), the ids of the cell's walls, and the report.
+struct PreparedSample {
+    std::unique_ptr<Simulation> sim;
+    TriaxialCell cell;
+    SampleReport report;
+};
+
+/// Receives one line of progress text at a time (for stderr or a log).
+using ProgressSink = std::function<void(const std::string&)>;
+
+/// The SimulationSettings of an experiment's [run] section (threads: all cores when unset).
+SimulationSettings runSettings(const RunConfig& run);
+
+/// Makes the sample of `config`: loads the template, draws the scales to the grading (count
+/// or mass), deposits the clumps in a cylinder of the sample's diameter (depositInCylinder),
+/// adds the cell (platens and membrane, rigid while the sample is made), lets the clumps
+/// settle under `sample.gravity` with `sample.depositionFriction`, lowers the top platen at
+/// `sample.platenSpeed` until the sample is `sample.height` tall or the platen carries
+/// `sample.seatingStress`, restores the particles' friction, switches gravity off and lets
+/// the sample come to rest. Throws InputError for a bad template or grading, NumericalError
+/// if a phase does not reach rest within `sample.maxSettleTime`.
+PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress);
+
+/// Mean number of contacts per clump: 2 × (pairs of clumps with at least one overlapping
+/// sphere contact) / (number of bodies). Walls are not counted.
+Real coordinationNumber(const Simulation& sim);
+
+/// Total volume of the particles, m³ (mass / density of each body's material).
+Real solidVolume(const Simulation& sim);
+
+/// The report as Markdown (what `abrade sample` writes to sample.md).
+std::string formatSampleReport(const SampleReport& report, const std::string& gradingName);
+
+} // namespace abrade
