@@ -3,6 +3,9 @@
 /// and 2 threads, must give the same state to the last bit.
 
 #include "abrade/sim/Simulation.hpp"
+#include "support/SameState.hpp"
+
+#include "TestScenes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +14,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
-#include <numbers>
 #include <random>
 #include <vector>
 
 namespace abrade {
 namespace {
+
+using test::sameBits;
 
 constexpr int kLoneSpheres = 300, kClumps = 50, kSteps = 2000;
 // Initial lattice: 392 cells of 12 mm for 350 bodies, centres jittered by up to ±0.2 mm
@@ -54,8 +58,6 @@ void addScene(Simulation& sim) {
     auto randomVec = [&](Real scale) -> Vec3 {
         return Vec3(unit(random), unit(random), unit(random)) * scale;
     };
-    const Real r = 3.5e-3, a = 2.5e-3, b = 1.5e-3;
-    const Real memberMass = 2650 * (4.0 / 3.0) * std::numbers::pi * r * r * r;
     int clumps = 0, lone = 0;
     for (int cell = 0; clumps < kClumps || lone < kLoneSpheres; ++cell) {
         const int i = cell % kNx, j = (cell / kNx) % kNy, k = cell / (kNx * kNy);
@@ -64,21 +66,11 @@ void addScene(Simulation& sim) {
         // Face neighbours differ by 1, 2 or 3 in i + 2j + 3k: clumps are spread out.
         const bool clumpCell = (i + 2 * j + 3 * k) % 7 == 0;
         if (clumpCell && clumps < kClumps) {
-            BodyDescription d;
-            d.members = {
-                {Vec3(a, 0, 0), r}, {Vec3(-a, 0, 0), r}, {Vec3(0, b, 0), r}, {Vec3(0, -b, 0), r}};
-            // Sums over the members (their overlaps counted twice: any positive moments
-            // will do for this test).
-            const Real own = 0.4 * memberMass * r * r;
-            d.mass = 4 * memberMass;
-            d.principalInertia =
-                Vec3(2 * memberMass * b * b + 4 * own, 2 * memberMass * a * a + 4 * own,
-                     2 * memberMass * (a * a + b * b) + 4 * own);
+            BodyDescription d = test::fourSphereClump(soft);
             d.position = centre;
             d.orientation = Quat(unit(random), unit(random), unit(random), unit(random));
             d.velocity = randomVec(1.0);
             d.angularVelocity = randomVec(100.0);
-            d.material = soft;
             sim.addBody(d);
             ++clumps;
         } else if (!clumpCell && lone < kLoneSpheres) {
@@ -86,15 +78,6 @@ void addScene(Simulation& sim) {
             ++lone;
         }
     }
-}
-
-/// Bitwise equality of two arrays of plain numbers (== would call −0 and 0 equal).
-template <class T> bool sameBits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
-template <class T> bool sameBits(const T& a, const T& b) {
-    return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 
 /// First index where two arrays of vectors differ, for the failure message.
@@ -133,29 +116,16 @@ TEST(ThreadDeterminism, OneAndTwoThreadsGiveTheSameBits) {
     EXPECT_GT(mostWallContacts, 20u);
     EXPECT_GT(one.buildCount(), 10);
 
-    EXPECT_EQ(one.buildCount(), two.buildCount());
-    EXPECT_TRUE(sameBits(one.timeStep(), two.timeStep()));
-    EXPECT_TRUE(sameBits(one.time(), two.time()));
+    test::expectSameState(one, two, "1 and 2 threads");
     const BodyStore& a = one.bodies();
     const BodyStore& b = two.bodies();
     EXPECT_TRUE(sameBits(a.position, b.position))
         << "first body differing: " << firstDifference(a.position, b.position);
     EXPECT_TRUE(sameBits(a.velocity, b.velocity))
         << "first body differing: " << firstDifference(a.velocity, b.velocity);
-    EXPECT_TRUE(sameBits(a.orientation, b.orientation));
-    EXPECT_TRUE(sameBits(a.angularVelocity, b.angularVelocity));
-    EXPECT_TRUE(sameBits(a.angularMomentum, b.angularMomentum));
-    EXPECT_TRUE(sameBits(a.contactForce, b.contactForce));
-    EXPECT_TRUE(sameBits(a.contactTorque, b.contactTorque));
-    // The contact lists and their carried history (shear springs, sliding, work).
-    EXPECT_TRUE(sameBits(one.sphereContacts().keys, two.sphereContacts().keys));
-    EXPECT_TRUE(sameBits(one.sphereContacts().history, two.sphereContacts().history));
-    EXPECT_TRUE(sameBits(one.wallContacts().keys, two.wallContacts().keys));
-    EXPECT_TRUE(sameBits(one.wallContacts().history, two.wallContacts().history));
 
     // The figures of every step (time, kinetic energy, contact counts, unbalanced force):
     // SimulationStats is six 8-byte fields, no padding, so memcmp compares the values.
-    static_assert(sizeof(SimulationStats) == 6 * 8);
     EXPECT_TRUE(sameBits(seriesOne, seriesTwo))
         << "first step differing: " << firstDifference(seriesOne, seriesTwo);
     const SimulationStats& sa = seriesOne.back();
