@@ -124,6 +124,20 @@ void Simulation::buildContacts() {
 
     buildMeshContacts();
 
+    indexContacts();
+
+    m_bodies.positionAtBuild = m_bodies.position;
+    m_bodies.orientationAtBuild = m_bodies.orientation;
+    for (PlaneWall& p : m_planes)
+        p.travelSinceBuild = 0;
+    ++m_buildCount;
+}
+
+void Simulation::indexContacts() {
+    // A function of the keys (and of which body owns each sphere) alone: restore() calls it
+    // too, so a restored run reduces its forces in the same order. Idle bodies' loads are
+    // zeroed; restore() finds them zero already (nothing writes them between builds).
+    const std::size_t nBodies = m_bodies.size();
     m_partitions.build(m_sphereContacts.keys, m_spheres.size());
     m_wallLoads.assign(m_wallContacts.size(), ForcePartitions::Accumulator{});
     m_wallStart.assign(m_spheres.size() + 1, 0);
@@ -155,12 +169,6 @@ void Simulation::buildContacts() {
             m_bodies.contactTorque[i].setZero();
         }
     }
-
-    m_bodies.positionAtBuild = m_bodies.position;
-    m_bodies.orientationAtBuild = m_bodies.orientation;
-    for (PlaneWall& p : m_planes)
-        p.travelSinceBuild = 0;
-    ++m_buildCount;
 }
 
 } // namespace abrade

@@ -36,6 +36,9 @@ struct BodyDescription {
 /// Index of a plane wall.
 using PlaneId = std::int32_t;
 
+class CheckpointWriter;
+class CheckpointReader;
+
 class Simulation {
 public:
     explicit Simulation(const SimulationSettings& settings);
@@ -100,7 +103,17 @@ public:
     std::int64_t buildCount() const { return m_buildCount; }
     const SimulationSettings& settings() const { return m_settings; }
 
+    /// Adds the whole engine state to `checkpoint` as sections "sim.*"
+    /// (docs/checkpoint-format.md), so that restore() continues bit for bit like this run.
+    void save(CheckpointWriter& checkpoint) const;
+    /// The simulation saved in `checkpoint`, run with `threads` OpenMP threads (results do
+    /// not depend on it). Throws InputError naming the file for a missing, damaged or
+    /// inconsistent section, std::invalid_argument for threads < 1.
+    static Simulation restore(const CheckpointReader& checkpoint, int threads);
+
 private:
+    friend struct SimulationCheckpoint; ///< the field lists of save() and restore()
+
     // The stages of one step, in order.
     void computeContactForces();
     void reduceForces();
@@ -112,6 +125,8 @@ private:
     void placeAllMembers();
     void prepare();
     void buildContacts();
+    /// From the candidate keys: the reduction layout and the active body lists.
+    void indexContacts();
     Real maxDisplacementSinceBuild() const;
     void updateTimeStep();
     // Mesh walls (sim/MeshWallStage.cpp).
@@ -131,6 +146,9 @@ private:
         return m_pairParams[std::size_t(a) * m_materials.size() + std::size_t(b)];
     }
 
+    // Checkpoint: every member below is saved or rebuilt by sim/SimulationCheckpoint.cpp. A
+    // new member must be added there too (a static_assert on sizeof(Simulation) there fails
+    // until it is), and to the bit-for-bit resume test (tests/verification/CheckpointResume).
     SimulationSettings m_settings;
     std::vector<Material> m_materials;
     std::vector<PairParams> m_pairParams; ///< materials × materials, row-major

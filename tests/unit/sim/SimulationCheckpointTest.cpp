@@ -1,0 +1,146 @@
+#include "abrade/io/CheckpointReader.hpp"
+#include "abrade/io/CheckpointWriter.hpp"
+#include "abrade/sim/Simulation.hpp"
+#include "support/InputErrorMessage.hpp"
+
+#include "../contact/MeshFixtures.hpp"
+#include "../io/CheckpointTestSupport.hpp"
+#include "../io/IoTestSupport.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace abrade {
+namespace {
+
+namespace fs = std::filesystem;
+using test::inputErrorMessage;
+
+const std::vector<std::string> kSections = {"sim.settings", "sim.materials", "sim.contacts",
+                                            "sim.bodies",   "sim.spheres",   "sim.planes",
+                                            "sim.meshes",   "sim.clock",     "sim.mesh-contacts"};
+
+/// A few spheres and a clump settling on a plane and a mesh patch: every section non-empty.
+std::string savedScene(const fs::path& path) {
+    SimulationSettings settings;
+    settings.gravity = Vec3(0, 0, -9.81);
+    Simulation sim(settings);
+    const MaterialId soft = sim.addMaterial(Material{"soft", 50e6, 0.25, 0.5, 2650, false});
+    sim.addPlane(Vec3::Zero(), Vec3::UnitZ(), soft);
+    sim.addMesh(test::flatGrid(-2, 2, -2, 2, 5e-3), soft);
+    // Overlaps of 1 µm: gentle contacts that last.
+    sim.addSphere(Vec3(0, 0, 5e-3 - 1e-6), 5e-3, soft);
+    sim.addSphere(Vec3(0, 10e-3 - 1e-6, 5e-3 - 1e-6), 5e-3, soft);
+    BodyDescription clump;
+    clump.members = {{Vec3(3e-3, 0, 0), 4e-3}, {Vec3(-3e-3, 0, 0), 4e-3}};
+    clump.mass = 1e-3;
+    clump.principalInertia = Vec3(1e-8, 2e-8, 2e-8);
+    clump.position = Vec3(0, -9e-3, 4e-3 - 1e-6);
+    clump.material = soft;
+    sim.addBody(clump);
+    sim.run(50);
+    EXPECT_GT(sim.sphereContacts().size(), 0u);
+    EXPECT_GT(sim.meshContacts().contactCount(), 0u);
+    CheckpointWriter writer;
+    sim.save(writer);
+    writer.write(path);
+    return test::readFileBytes(path);
+}
+
+/// The message of the InputError that restoring `bytes` throws.
+std::string refusal(const fs::path& path, std::string_view bytes) {
+    test::writeTextFile(path, bytes);
+    return inputErrorMessage([&] { Simulation::restore(CheckpointReader(path), 1); });
+}
+
+bool contains(const std::string& message, std::string_view part) {
+    return message.find(part) != std::string::npos;
+}
+
+TEST(SimulationCheckpoint, WritesTheDocumentedSections) {
+    const fs::path directory = test::freshTestDirectory("SimCheckpointSections");
+    const test::RawCheckpoint raw = test::parseCheckpoint(savedScene(directory / "good.ck"));
+    std::vector<std::string> names;
+    for (const test::RawSection& s : raw.sections)
+        names.push_back(s.name);
+    std::vector<std::string> expected = kSections;
+    std::sort(expected.begin(), expected.end());
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, expected);
+}
+
+TEST(SimulationCheckpoint, RefusesTruncatedOrFlippedFilesNamingTheSection) {
+    const fs::path directory = test::freshTestDirectory("SimCheckpointDamage");
+    const std::string good = savedScene(directory / "good.ck");
+    const fs::path path = directory / "bad.ck";
+    for (const test::RawSection& s : test::parseCheckpoint(good).sections) {
+        const std::size_t middle = s.payloadOffset + s.payload.size() / 2;
+        std::string message = refusal(path, std::string_view(good).substr(0, middle));
+        EXPECT_TRUE(contains(message, path.string())) << message;
+        EXPECT_TRUE(contains(message, "truncated")) << message;
+        EXPECT_TRUE(contains(message, "section '" + s.name + "'")) << message;
+        EXPECT_TRUE(contains(message, "ends at offset " + std::to_string(middle))) << message;
+        std::string flipped = good;
+        flipped[middle] = char(flipped[middle] ^ 0x01);
+        message = refusal(path, flipped);
+        EXPECT_TRUE(contains(message, "corrupted: checksum mismatch")) << s.name << message;
+    }
+    std::string other = good;
+    test::putLittleEndian(other, 8, 99, 4);
+    EXPECT_TRUE(contains(refusal(path, other), "unsupported checkpoint version 99"));
+    other = good;
+    other[0] = 'a';
+    EXPECT_TRUE(contains(refusal(path, other), "not an abrade checkpoint"));
+}
+
+TEST(SimulationCheckpoint, RefusesAMissingSectionOrOneOfTheWrongSize) {
+    const fs::path directory = test::freshTestDirectory("SimCheckpointWrongSize");
+    const test::RawCheckpoint good = test::parseCheckpoint(savedScene(directory / "good.ck"));
+    const fs::path path = directory / "bad.ck";
+    for (std::size_t i = 0; i < good.sections.size(); ++i) {
+        const std::string& name = good.sections[i].name;
+        test::RawCheckpoint edited = good;
+        edited.sections.erase(edited.sections.begin() + std::ptrdiff_t(i));
+        std::string message = refusal(path, test::assembleCheckpoint(edited));
+        EXPECT_TRUE(contains(message, path.string())) << message;
+        EXPECT_TRUE(contains(message, "missing section '" + name + "'")) << message;
+        for (const bool longer : {true, false}) {
+            edited = good;
+            std::string& payload = edited.sections[i].payload;
+            if (longer)
+                payload.push_back('\0');
+            else
+                payload.pop_back();
+            message = refusal(path, test::assembleCheckpoint(edited));
+            EXPECT_TRUE(contains(message, "section '" + name + "' has the wrong size"))
+                << (longer ? "longer: " : "shorter: ") << message;
+        }
+    }
+}
+
+TEST(SimulationCheckpoint, RefusesIdsOutOfRange) {
+    const fs::path directory = test::freshTestDirectory("SimCheckpointIds");
+    const test::RawCheckpoint good = test::parseCheckpoint(savedScene(directory / "good.ck"));
+    const fs::path path = directory / "bad.ck";
+    // sim.spheres: geometry (u64 n, 32n bytes), motion (u64 n, 48n bytes), then the bodies.
+    test::RawCheckpoint edited = good;
+    std::string& spheres = test::payloadOf(edited, "sim.spheres");
+    const std::size_t n = test::littleEndianAt(spheres, 0, 8);
+    test::putLittleEndian(spheres, 8 + 32 * n + 8 + 48 * n + 8, 12345, 4);
+    std::string message = refusal(path, test::assembleCheckpoint(edited));
+    EXPECT_TRUE(contains(message, "section 'sim.spheres' is corrupted")) << message;
+    // sim.meshes: u64 mesh count, then vertices (u64 n, 24n bytes), then the triangles.
+    edited = good;
+    std::string& meshes = test::payloadOf(edited, "sim.meshes");
+    const std::size_t vertices = test::littleEndianAt(meshes, 8, 8);
+    test::putLittleEndian(meshes, 8 + 8 + 24 * vertices + 8, vertices, 4);
+    message = refusal(path, test::assembleCheckpoint(edited));
+    EXPECT_TRUE(contains(message, "section 'sim.meshes' is corrupted")) << message;
+}
+
+} // namespace
+} // namespace abrade
