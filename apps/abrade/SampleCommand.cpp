@@ -1,5 +1,6 @@
 /// `abrade sample EXPERIMENT.toml [--out DIR] [--threads N]`: makes the graded sample of a
-/// triaxial experiment and writes it to OUT/sample/: sample.md (the report), grading.csv
+/// triaxial experiment and writes it to OUT/sample/: sample.ckpt (the checkpoint the triaxial
+/// stages start from), sample.md (the report), grading.csv
 /// (achieved curve and envelope), and a VTK frame of particles and cell walls. The file and
 /// the template are read and checked before anything is written.
 
@@ -8,6 +9,7 @@
 #include "abrade/config/TriaxialExperimentLoader.hpp"
 #include "abrade/io/AtomicFile.hpp"
 #include "abrade/io/SimulationFrame.hpp"
+#include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 
 #include <fmt/core.h>
@@ -33,6 +35,7 @@ void makeSample(const SampleOptions& o) {
         prepareSample(config, [](const std::string& line) { fmt::print(stderr, "{}\n", line); });
 
     std::filesystem::create_directories(out);
+    saveSampleCheckpoint(out / "sample.ckpt", *sample.sim, sample.cell);
     writeGradingCsv(out / "grading.csv", sample.report.grading);
     const Real r = sample.cell.radius;
     writeSimulationFrame(*sample.sim, out / "particles.vtu", out / "walls.vtu",

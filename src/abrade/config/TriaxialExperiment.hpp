@@ -60,9 +60,8 @@ struct SampleConfig {
     Real platenSpeed = 0.05;
     /// The compaction stops early when the top platen carries this stress (Pa), > 0.
     Real seatingStress = 10e3;
-    /// A settling phase ends when the mean unbalanced-force ratio is below this, in (0, 1).
-    /// The sample only needs to be at rest enough to be handed to the isotropic stage,
-    /// which brings it to equilibrium under the confining pressure.
+    /// A settling phase ends when every clump's unbalanced force is below this fraction of
+    /// its weight, in (0, 1).
     Real restRatio = 0.05;
     /// Longest simulated time allowed for each settling phase (s), > 0; a sample that does
     /// not come to rest by then is an error, not a silent result.

@@ -34,38 +34,41 @@ public:
     PhaseRunner(Simulation& sim, const TriaxialCell& cell, const ProgressSink& progress)
         : m_sim(sim), m_cell(cell), m_progress(progress) {}
 
-    /// Steps until the mean unbalanced-force ratio is below `restRatio`; NumericalError after
-    /// `maxTime` of simulated time.
+    /// Steps until every clump is at rest under gravity: its unbalanced force below
+    /// `restRatio` × its weight. (The mean ratio to the mean contact force is not enough: a
+    /// seated platen loads the contacts so much that a clump still falling hardly counts.)
+    /// NumericalError after `maxTime` of simulated time.
     void settle(const std::string& phase, Real restRatio, Real maxTime) {
         const Real end = m_sim.time() + maxTime;
         while (true) {
             m_sim.run(kCheckInterval);
-            const SimulationStats stats = m_sim.stats();
-            report(phase, stats);
-            if (stats.sphereContacts > 0 && stats.meanUnbalancedRatio < restRatio) return;
+            const Real ratio = largestUnbalancedOverWeight(m_sim);
+            report(phase, m_sim.stats());
+            if (ratio < restRatio) return;
             if (m_sim.time() > end)
                 throw NumericalError(fmt::format(
                     "sample preparation, {}: the sample did not come to rest within {:.3g} s of "
-                    "simulated time (mean unbalanced-force ratio {:.3g}, expected < {:.3g}); "
-                    "raise sample.max_settle_time or sample.rest_ratio",
-                    phase, maxTime, stats.meanUnbalancedRatio, restRatio));
+                    "simulated time (largest unbalanced force {:.3g} of a clump's weight, "
+                    "expected < {:.3g}); raise sample.max_settle_time or sample.rest_ratio",
+                    phase, maxTime, ratio, restRatio));
         }
     }
 
-    /// Lowers the top platen until the sample is `height` tall or the platen carries
-    /// `seatingStress`; it approaches at kApproachFactor × speed until it first touches.
+    /// Lowers the top platen onto the sample, then on until the sample is `height` tall or
+    /// the platen carries `seatingStress`; it approaches at kApproachFactor × speed until it
+    /// first touches, so a sample already shorter than `height` is still seated.
     void compact(Real height, Real speed, Real seatingStress, Real maxTime) {
         const Real end = m_sim.time() + maxTime;
         bool touching = false;
         setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
-        while (cellHeight(m_sim, m_cell) > height) {
+        while (true) {
             m_sim.run(kCheckInterval / 10);
             const Real stress = platenStresses(m_sim, m_cell).second;
             if (!touching && stress > 0) {
                 touching = true;
                 setCellMotion(m_sim, m_cell, -speed, {});
             }
-            if (stress >= seatingStress) break;
+            if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress)) break;
             report("compaction", m_sim.stats());
             if (m_sim.time() > end)
                 throw NumericalError(fmt::format(
@@ -103,6 +106,18 @@ SimulationSettings runSettings(const RunConfig& run) {
     s.skin = run.skin.value_or(0);
     s.threads = run.threads ? *run.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     return s;
+}
+
+Real largestUnbalancedOverWeight(const Simulation& sim) {
+    const BodyStore& b = sim.bodies();
+    const Vec3 g = sim.settings().gravity;
+    Real largest = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        if (b.motion[i] != Motion::Free) continue;
+        const Vec3 net = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * g;
+        largest = std::max(largest, net.norm() / (b.mass[i] * g.norm()));
+    }
+    return largest;
 }
 
 Real coordinationNumber(const Simulation& sim) {
@@ -191,15 +206,16 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     phases.compact(sample.height, sample.platenSpeed, sample.seatingStress, sample.maxSettleTime);
     sim.setFriction(particles.material, friction);
     phases.settle("settling at full friction", sample.restRatio, sample.maxSettleTime);
-    // The triaxial stages run without gravity (physics.md §2).
-    sim.setGravity(Vec3::Zero());
-    phases.settle("settling without gravity", sample.restRatio, sample.maxSettleTime);
-
     report.height = cellHeight(sim, result.cell);
     report.porosity = 1 - solidVolume(sim) / enclosedVolume(sim, result.cell);
     report.coordination = coordinationNumber(sim);
     report.topStress = platenStresses(sim, result.cell).second;
-    report.unbalancedRatio = sim.stats().meanUnbalancedRatio;
+    report.unbalancedRatio = largestUnbalancedOverWeight(sim);
+    // The triaxial stages run without gravity (physics.md §2). Without it the sample has no
+    // load but what the seated platen holds, so there is no rest to wait for: the isotropic
+    // stage brings it to equilibrium under the confining pressure.
+    sim.setGravity(Vec3::Zero());
+    sim.setDampGravity(false);
     report.simulatedTime = sim.time();
     report.steps = sim.stepCount();
     report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -214,7 +230,7 @@ std::string formatSampleReport(const SampleReport& r, const std::string& grading
         "| particles | {} |\n| mass | {:.3f} kg |\n| template sieve size at scale 1 | {:.4g} mm |\n"
         "| deposited height | {:.1f} mm |\n| height between platens | {:.1f} mm |\n"
         "| porosity | {:.4f} |\n| coordination number | {:.3f} |\n"
-        "| top platen stress | {:.3g} Pa |\n| mean unbalanced-force ratio | {:.3g} |\n"
+        "| top platen stress | {:.3g} Pa |\n| largest unbalanced force / weight | {:.3g} |\n"
         "| simulated time | {:.4f} s ({} steps) |\n| wall time | {:.1f} s |\n\n"
         "## Grading ({}): {}\n\n| sieve (mm) | passing (%) | limits (%) | |\n|---|---|---|---|\n",
         r.count, r.mass, r.unitSieveSize * 1e3, r.depositedHeight * 1e3, r.height * 1e3, r.porosity,

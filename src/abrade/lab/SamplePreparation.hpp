@@ -32,7 +32,7 @@ struct SampleReport {
     Real coordination = 0;
     /// Axial stress on the top platen at the end, Pa.
     Real topStress = 0;
-    /// Mean unbalanced-force ratio at the end.
+    /// Largest unbalanced force of a clump over its weight at the end (under gravity).
     Real unbalancedRatio = 0;
     /// The drawn grading against its envelope.
     GradingCheck grading;
@@ -66,6 +66,10 @@ SimulationSettings runSettings(const RunConfig& run);
 /// the sample come to rest. Throws InputError for a bad template or grading, NumericalError
 /// if a phase does not reach rest within `sample.maxSettleTime`.
 PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress);
+
+/// The largest |net force| / weight of a free body (gravity must be on): 0 when every clump
+/// rests, 1 for one in free fall.
+Real largestUnbalancedOverWeight(const Simulation& sim);
 
 /// Mean number of contacts per clump: 2 × (pairs of clumps with at least one overlapping
 /// sphere contact) / (number of bodies). Walls are not counted.

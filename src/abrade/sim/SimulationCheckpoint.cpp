@@ -29,12 +29,12 @@ static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore
 static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
 static_assert(sizeof(MeshContactList) == 8 * sizeof(std::vector<Real>), "MeshContactList changed");
 #if defined(__GLIBCXX__) && defined(__x86_64__)
-static_assert(sizeof(SimulationSettings) == 72, "SimulationSettings changed");
+static_assert(sizeof(SimulationSettings) == 80, "SimulationSettings changed");
 static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1728, "Simulation changed");
+static_assert(sizeof(Simulation) == 1736, "Simulation changed");
 #endif
 
 namespace {
@@ -68,6 +68,7 @@ template <class A, class S> void settingsFields(A& a, S& s) {
     // Not threads: results do not depend on it, and restore() takes it as an argument.
     a(s.gravity);
     a(s.damping);
+    a(s.dampGravity);
     a(s.skin);
     a(s.fixedTimeStep);
     a(s.safetyFactor);

@@ -1,0 +1,134 @@
+// Sample preparation end to end on a small sample of coarse clumps (4 spheres each), so that
+// it runs in seconds: every clump inside the cell, the sample at rest and seated, porosity
+// from an independent prism volume, a coordination number of a settled packing.
+
+#include "abrade/lab/SamplePreparation.hpp"
+
+#include "abrade/io/ClumpTemplateFile.hpp"
+#include "abrade/lab/SampleCheckpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace abrade {
+namespace {
+
+TriaxialExperimentConfig smallSample(const std::filesystem::path& folder) {
+    // An elongated four-sphere clump, about 2 units long.
+    const std::vector<Sphere> spheres{{Vec3(-0.6, 0, 0), 0.45},
+                                      {Vec3(0, 0.1, 0), 0.5},
+                                      {Vec3(0.6, 0, 0.05), 0.45},
+                                      {Vec3(0.1, -0.3, 0.2), 0.35}};
+    std::filesystem::create_directories(folder);
+    saveClumpTemplate(folder / "coarse.clump.txt", makeClumpTemplate(spheres).shape);
+
+    TriaxialExperimentConfig c;
+    // A soft rock (G = 0.1 GPa): the time step, ∝ √(ρ/G), is 17 times that of granite, so
+    // the test runs in seconds; the procedure does not depend on the stiffness.
+    c.materials.push_back(MaterialConfig{"rock", 0.5, ElasticProperties{1e8, 0.25, 2650}});
+    c.particles.templateFile = folder / "coarse.clump.txt";
+    c.particles.material = 0;
+    c.particles.count = 25;
+    // A wide envelope of 10–25 mm stones.
+    c.particles.grading = GradingTable{
+        "test", {{8e-3, 0, 5}, {12.5e-3, 20, 50}, {16e-3, 50, 80}, {25e-3, 100, 100}}, {}};
+    c.sample.diameter = 0.08;
+    c.sample.height = 0.05;
+    c.sample.seatingStress = 2e3;
+    c.cell.membraneAround = 24;
+    c.cell.membraneRows = 8;
+    c.run.threads = 1;
+    return c;
+}
+
+TEST(SamplePreparation, ASmallSampleSettlesInsideTheCellAndIsSeated) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "sample-preparation";
+    const TriaxialExperimentConfig config = smallSample(folder);
+    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    Simulation& sim = *sample.sim;
+    const SampleReport& r = sample.report;
+
+    ASSERT_EQ(r.count, 25u);
+    EXPECT_TRUE(r.grading.ok());
+    EXPECT_LT(r.unbalancedRatio, config.sample.restRatio);
+    // Seated: the target height reached, or the platen carrying the seating stress.
+    EXPECT_TRUE(r.height <= config.sample.height * (1 + 1e-12) ||
+                r.topStress >= config.sample.seatingStress)
+        << "height " << r.height << " stress " << r.topStress;
+    EXPECT_EQ(sim.settings().gravity, Vec3::Zero());
+
+    // Every member sphere inside the cell, to within a contact overlap: 0.1 mm, the Hertz
+    // overlap of a 10 mm sphere on a wall under the whole seating force (10 N) at G = 0.1 GPa.
+    const Real radius = 0.5 * config.sample.diameter, top = cellHeight(sim, sample.cell);
+    const SphereStore& spheres = sim.spheres();
+    for (std::size_t s = 0; s < spheres.size(); ++s) {
+        const SphereGeometry& g = spheres.geometry[s];
+        // The facets' mid-lines are at the radius; between them the polygon reaches out to
+        // radius / cos(π/24).
+        EXPECT_LE(g.position.head<2>().norm() + g.radius,
+                  radius / std::cos(std::numbers::pi / 24) + 1e-4);
+        EXPECT_GE(g.position.z() - g.radius, -1e-4);
+        EXPECT_LE(g.position.z() + g.radius, top + 1e-4);
+    }
+
+    // Porosity against the prism of the 24-gon between the platens.
+    const int n = config.cell.membraneAround;
+    const Real rv = radius / std::cos(std::numbers::pi / n);
+    const Real prism = 0.5 * n * rv * rv * std::sin(2 * std::numbers::pi / n) * r.height;
+    Real solid = 0;
+    for (std::size_t b = 0; b < sim.bodies().size(); ++b)
+        solid += sim.bodies().mass[b] / 2650;
+    EXPECT_NEAR(r.porosity, 1 - solid / prism, 1e-9);
+    EXPECT_GT(r.porosity, 0.25);
+    EXPECT_LT(r.porosity, 0.9);
+    // At rest under gravity, no clump floats: each touches another clump or a wall.
+    std::vector<int> touches(sim.bodies().size(), 0);
+    const auto body = sim.sphereBodies();
+    const ContactSet& pairs = sim.sphereContacts();
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+        if (pairs.output[k].overlap > 0) {
+            ++touches[std::size_t(body[pairs.first[k]])];
+            ++touches[std::size_t(body[pairs.second[k]])];
+        }
+    const ContactSet& walls = sim.wallContacts();
+    for (std::size_t k = 0; k < walls.size(); ++k)
+        if (walls.output[k].overlap > 0) ++touches[std::size_t(body[walls.first[k]])];
+    const MeshContactList& mesh = sim.meshContacts();
+    for (std::int32_t g = 0; g < mesh.groupCount(); ++g)
+        touches[std::size_t(body[mesh.sphere(g)])] += int(mesh.contacts(g).size());
+    for (std::size_t b = 0; b < touches.size(); ++b)
+        EXPECT_GT(touches[b], 0) << "clump " << b << " touches nothing";
+    EXPECT_GT(r.coordination, 0.5);
+    EXPECT_NEAR(r.mass, solid * 2650, 1e-9 * r.mass);
+}
+
+TEST(SamplePreparation, TheSampleCheckpointContinuesBitForBit) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "sample-checkpoint";
+    TriaxialExperimentConfig config = smallSample(folder);
+    config.particles.count = 12;
+    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    saveSampleCheckpoint(folder / "sample.ckpt", *sample.sim, sample.cell);
+    PreparedSample loaded = loadSampleCheckpoint(folder / "sample.ckpt", 2);
+    EXPECT_EQ(loaded.cell.membrane, sample.cell.membrane);
+    EXPECT_EQ(loaded.cell.top, sample.cell.top);
+    EXPECT_EQ(loaded.cell.radius, sample.cell.radius);
+    // Both compressed by the top platen for a while: the same state, bit for bit.
+    for (PreparedSample* s : {&sample, &loaded}) {
+        setCellMotion(*s->sim, s->cell, -0.01, {});
+        s->sim->run(500);
+    }
+    const BodyStore &a = sample.sim->bodies(), &b = loaded.sim->bodies();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(a.position[i], b.position[i]);
+        EXPECT_EQ(a.angularMomentum[i], b.angularMomentum[i]);
+    }
+    EXPECT_EQ(platenStresses(*sample.sim, sample.cell), platenStresses(*loaded.sim, loaded.cell));
+}
+
+} // namespace
+} // namespace abrade
