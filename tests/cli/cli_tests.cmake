@@ -17,6 +17,16 @@ foreach(input IN LISTS ABRADE_CLI_BAD_FILES)
                    -P ${ABRADE_CLI_DIR}/expect_input_error.cmake)
 endforeach()
 
+# Bad triaxial experiment files given to `abrade sample`: exit 2, nothing written.
+file(GLOB ABRADE_CLI_BAD_SAMPLE_FILES CONFIGURE_DEPENDS ${ABRADE_CLI_DIR}/bad_sample/*.toml)
+foreach(input IN LISTS ABRADE_CLI_BAD_SAMPLE_FILES)
+  get_filename_component(name ${input} NAME_WE)
+  add_test(NAME cli_bad_sample_${name}
+           COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DINPUT=${input} -DCOMMAND=sample
+                   -DOUT=${ABRADE_CLI_OUT}/bad_sample_${name}
+                   -P ${ABRADE_CLI_DIR}/expect_input_error.cmake)
+endforeach()
+
 # A file that does not exist cannot carry its own expectation.
 add_test(NAME cli_bad_missing_file
          COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>

@@ -1,8 +1,8 @@
-# Runs `ABRADE run INPUT --out OUT` and checks the three promises the program makes on bad
+# Runs `ABRADE COMMAND INPUT --out OUT` (COMMAND: run unless given) and checks the three promises the program makes on bad
 # input: exit code 2, one message "abrade: error: ..." matching EXPECT, and nothing created at
 # OUT. When EXPECT is not given, it is the regular expression on INPUT's "# expect: " line.
 #
-#   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> [-DEXPECT=<regex>]
+#   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> [-DEXPECT=<regex>] [-DCOMMAND=sample]
 #         -P expect_input_error.cmake
 
 foreach(variable ABRADE INPUT OUT)
@@ -10,6 +10,10 @@ foreach(variable ABRADE INPUT OUT)
     message(FATAL_ERROR "expect_input_error.cmake: -D${variable}=... is required")
   endif()
 endforeach()
+
+if(NOT DEFINED COMMAND)
+  set(COMMAND run)
+endif()
 
 if(NOT DEFINED EXPECT)
   file(STRINGS "${INPUT}" EXPECT LIMIT_COUNT 1 REGEX "^# expect: ")
@@ -23,7 +27,7 @@ endif()
 file(REMOVE_RECURSE "${OUT}")
 
 execute_process(
-  COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}"
+  COMMAND "${ABRADE}" ${COMMAND} "${INPUT}" --out "${OUT}"
   RESULT_VARIABLE exit_code
   OUTPUT_VARIABLE standard_output
   ERROR_VARIABLE standard_error
