@@ -62,7 +62,7 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
         const Real cap = m_settings.membraneMaxSpeed;
         const Real speed = m_stiffness[v] > 0
                                ? clamp(m_settings.relaxation * excess / (m_stiffness[v] * dt), cap)
-                               : -cap;
+                               : -m_settings.membraneApproachSpeed;
         m_velocities[v] = speed * n;
     }
     return m_velocities;

@@ -1,0 +1,70 @@
+#include "abrade/lab/IsotropicCompression.hpp"
+
+#include "abrade/core/Error.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace abrade {
+
+namespace {
+
+/// Steps between two convergence checks.
+constexpr int kCheckInterval = 100;
+
+bool within(Real value, Real target, Real tolerance) {
+    return std::abs(value - target) <= tolerance * target;
+}
+
+} // namespace
+
+IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
+                                      const IsotropicStageConfig& stage,
+                                      const ServoSettings& servo, const ProgressSink& progress) {
+    using Clock = std::chrono::steady_clock;
+    MembraneServo membrane(cell, servo);
+    const Real start = sim.time();
+    const std::int64_t firstStep = sim.stepCount();
+    const Real p = stage.pressure;
+    auto lastReport = Clock::now();
+    IsotropicResult result;
+    while (true) {
+        for (int k = 0; k < kCheckInterval; ++k) {
+            const std::vector<Vec3>& vertices = membrane.velocities(sim, p);
+            setCellMotion(sim, cell, topPlatenServoSpeed(sim, cell, p, servo), vertices);
+            sim.step();
+        }
+        result.membrane = membrane.stress(sim);
+        std::tie(result.bottomStress, result.topStress) = platenStresses(sim, cell);
+        result.unbalancedRatio = sim.stats().meanUnbalancedRatio;
+        result.time = sim.time() - start;
+        result.steps = sim.stepCount() - firstStep;
+        const bool done = within(result.membrane.mean, p, stage.stressTolerance) &&
+                          within(result.topStress, p, stage.stressTolerance) &&
+                          within(result.bottomStress, p, stage.stressTolerance) &&
+                          result.unbalancedRatio < stage.restRatio;
+        if (done || Clock::now() - lastReport > std::chrono::seconds(5)) {
+            lastReport = Clock::now();
+            progress(fmt::format("[{}] t = {:.4f} s, membrane {:.4g} Pa (vertices {:.3g} to "
+                                 "{:.3g}), platens {:.4g} / {:.4g} Pa, unbalanced {:.3g}",
+                                 stage.name, result.time, result.membrane.mean,
+                                 result.membrane.least, result.membrane.largest,
+                                 result.bottomStress, result.topStress, result.unbalancedRatio));
+        }
+        if (done) break;
+        if (result.time > stage.maxTime)
+            throw NumericalError(fmt::format(
+                "stage '{}': the sample did not reach {:.4g} Pa within {:.3g} s of simulated time "
+                "(membrane {:.4g} Pa, platens {:.4g} / {:.4g} Pa, unbalanced ratio {:.3g}); raise "
+                "max_time or stress_tolerance",
+                stage.name, p, stage.maxTime, result.membrane.mean, result.bottomStress,
+                result.topStress, result.unbalancedRatio));
+    }
+    // The walls stop where the stage left them.
+    setCellMotion(sim, cell, 0, {});
+    return result;
+}
+
+} // namespace abrade

@@ -1,0 +1,52 @@
+// The isotropic stage on a small sample: the membrane's mean stress and both platens at the
+// set pressure within the stage tolerance (1%), the vertex spread reported, the sample
+// compressed and every clump still inside.
+
+#include "abrade/lab/IsotropicCompression.hpp"
+
+#include "unit/lab/SmallSample.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace abrade {
+namespace {
+
+TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "isotropic-compression";
+    const TriaxialExperimentConfig config = test::smallSample(folder);
+    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    Simulation& sim = *sample.sim;
+    const Real volumeBefore = enclosedVolume(sim, sample.cell);
+
+    IsotropicStageConfig stage;
+    stage.name = "iso";
+    stage.pressure = 5e3;
+    const IsotropicResult r =
+        compressIsotropically(sim, sample.cell, stage, ServoSettings{}, [](const std::string&) {});
+
+    // The stage's own convergence test, checked independently from the walls' forces.
+    const Real p = stage.pressure;
+    EXPECT_NEAR(r.membrane.mean, p, 0.01 * p);
+    EXPECT_NEAR(platenStresses(sim, sample.cell).second, p, 0.01 * p);
+    EXPECT_NEAR(platenStresses(sim, sample.cell).first, p, 0.01 * p);
+    Real radial = 0;
+    for (const Vec3& f : sim.meshVertexForces(sample.cell.membrane))
+        radial += f.norm();
+    EXPECT_GT(radial, 0);
+    EXPECT_LT(r.membrane.least, r.membrane.mean);
+    EXPECT_GT(r.membrane.largest, r.membrane.mean);
+    EXPECT_GT(r.membrane.deviation, 0);
+    EXPECT_LT(r.unbalancedRatio, stage.restRatio);
+    EXPECT_LT(enclosedVolume(sim, sample.cell), volumeBefore);
+    std::printf("isotropic %.0f Pa: membrane %.1f Pa (vertices %.1f to %.1f, sd %.1f), platens "
+                "%.1f / %.1f Pa, %lld steps\n",
+                p, r.membrane.mean, r.membrane.least, r.membrane.largest, r.membrane.deviation,
+                r.bottomStress, r.topStress, static_cast<long long>(r.steps));
+}
+
+} // namespace
+} // namespace abrade

@@ -1,0 +1,41 @@
+#pragma once
+/// Test support: a small triaxial experiment of 25 coarse, soft clumps that prepares in about
+/// a second (shared by the sample and stage tests).
+
+#include "abrade/config/TriaxialExperiment.hpp"
+#include "abrade/io/ClumpTemplateFile.hpp"
+
+#include <filesystem>
+
+namespace abrade::test {
+
+/// The experiment, with its clump template written into `folder`.
+inline TriaxialExperimentConfig smallSample(const std::filesystem::path& folder) {
+    // An elongated four-sphere clump, about 2 units long.
+    const std::vector<Sphere> spheres{{Vec3(-0.6, 0, 0), 0.45},
+                                      {Vec3(0, 0.1, 0), 0.5},
+                                      {Vec3(0.6, 0, 0.05), 0.45},
+                                      {Vec3(0.1, -0.3, 0.2), 0.35}};
+    std::filesystem::create_directories(folder);
+    saveClumpTemplate(folder / "coarse.clump.txt", makeClumpTemplate(spheres).shape);
+
+    TriaxialExperimentConfig c;
+    // A soft rock (G = 0.1 GPa): the time step, ∝ √(ρ/G), is 17 times that of granite, so
+    // the test runs in seconds; the procedure does not depend on the stiffness.
+    c.materials.push_back(MaterialConfig{"rock", 0.5, ElasticProperties{1e8, 0.25, 2650}});
+    c.particles.templateFile = folder / "coarse.clump.txt";
+    c.particles.material = 0;
+    c.particles.count = 25;
+    // A wide envelope of 10–25 mm stones.
+    c.particles.grading = GradingTable{
+        "test", {{8e-3, 0, 5}, {12.5e-3, 20, 50}, {16e-3, 50, 80}, {25e-3, 100, 100}}, {}};
+    c.sample.diameter = 0.08;
+    c.sample.height = 0.05;
+    c.sample.seatingStress = 2e3;
+    c.cell.membraneAround = 24;
+    c.cell.membraneRows = 8;
+    c.run.threads = 1;
+    return c;
+}
+
+} // namespace abrade::test
