@@ -40,7 +40,8 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
             const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
             const Real k = normalStiffness(c.output);
             for (int corner = 0; corner < 3; ++corner)
-                m_stiffness[std::size_t(t[corner])] += c.barycentric[corner] * k;
+                m_stiffness[std::size_t(t[corner])] +=
+                    c.barycentric[corner] * c.barycentric[corner] * k;
         }
     }
 }
@@ -62,7 +63,7 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
         const Real cap = m_settings.membraneMaxSpeed;
         const Real speed = m_stiffness[v] > 0
                                ? clamp(m_settings.relaxation * excess / (m_stiffness[v] * dt), cap)
-                               : -m_settings.membraneApproachSpeed;
+                               : -cap;
         m_velocities[v] = speed * n;
     }
     return m_velocities;

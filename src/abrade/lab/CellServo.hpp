@@ -15,12 +15,12 @@ namespace abrade {
 struct ServoSettings {
     /// Fraction of the force error corrected per step, in (0, 1).
     Real relaxation = 0.2;
-    /// Largest speed of a membrane vertex that carries contacts, m/s.
+    /// Largest speed of a membrane vertex, m/s. A vertex without contacts moves in at this
+    /// speed: with no stiffness (physics.md §7) the membrane wraps into the voids at the
+    /// surface of the sample until it meets a particle. (Faster than this, measured on a
+    /// small sample, the wrapping vertices outrun their neighbours' contacts and the
+    /// membrane folds through the sample.)
     Real membraneMaxSpeed = 0.02;
-    /// Speed at which a membrane vertex without contacts moves in, m/s: with no stiffness
-    /// (physics.md §7) the membrane wraps into the voids at the surface of the sample until
-    /// it meets a particle.
-    Real membraneApproachSpeed = 0.2;
     /// Largest speed of a servo-controlled platen, m/s.
     Real platenMaxSpeed = 0.02;
 };
@@ -43,7 +43,7 @@ public:
     /// from the forces and contacts of the last step: along the vertex normal (horizontal for
     /// the end rings, which stay on the platens), magnitude relaxation · (F_c·n − p A_v) /
     /// (k_v Δt) capped at membraneMaxSpeed, outward when the particles push harder than the
-    /// pressure. A vertex without contacts moves in at membraneApproachSpeed.
+    /// pressure. A vertex without contacts moves in at the cap.
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
     /// The normal stress the particles exert on the membrane (last step).

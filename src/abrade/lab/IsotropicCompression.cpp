@@ -21,8 +21,8 @@ bool within(Real value, Real target, Real tolerance) {
 } // namespace
 
 IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
-                                      const IsotropicStageConfig& stage,
-                                      const ServoSettings& servo, const ProgressSink& progress) {
+                                      const IsotropicStageConfig& stage, const ServoSettings& servo,
+                                      const ProgressSink& progress) {
     using Clock = std::chrono::steady_clock;
     MembraneServo membrane(cell, servo);
     const Real start = sim.time();
@@ -41,9 +41,10 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
         result.unbalancedRatio = sim.stats().meanUnbalancedRatio;
         result.time = sim.time() - start;
         result.steps = sim.stepCount() - firstStep;
+        // The servo-controlled stresses; the bottom platen also carries the friction of the
+        // particles on the membrane (docs/triaxial-cell.md), so it is reported, not controlled.
         const bool done = within(result.membrane.mean, p, stage.stressTolerance) &&
                           within(result.topStress, p, stage.stressTolerance) &&
-                          within(result.bottomStress, p, stage.stressTolerance) &&
                           result.unbalancedRatio < stage.restRatio;
         if (done || Clock::now() - lastReport > std::chrono::seconds(5)) {
             lastReport = Clock::now();

@@ -23,12 +23,12 @@ struct IsotropicResult {
 
 /// Compresses the sample in `cell` to `stage.pressure`: every step the membrane servo sets
 /// the vertex velocities and the top platen servo its speed (the bottom platen is fixed).
-/// Ends when the membrane's mean stress and both platen stresses are within
+/// Ends when the membrane's mean stress and the top platen's stress are within
 /// `stage.stressTolerance` of the pressure and the mean unbalanced-force ratio is below
 /// `stage.restRatio`; NumericalError naming the stage if that takes longer than
 /// `stage.maxTime`.
 IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
-                                      const IsotropicStageConfig& stage,
-                                      const ServoSettings& servo, const ProgressSink& progress);
+                                      const IsotropicStageConfig& stage, const ServoSettings& servo,
+                                      const ProgressSink& progress);
 
 } // namespace abrade
