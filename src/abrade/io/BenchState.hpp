@@ -7,6 +7,8 @@
 #include "abrade/core/Types.hpp"
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace abrade {
@@ -26,6 +28,10 @@ struct SphereState {
 /// Reads a sphere state: a header line `# ... N=<n> L=<L> H=<H> ; x y z r [m]` then n lines
 /// `x y z r` (blank lines are skipped).
 SphereState readSphereState(const std::filesystem::path& path);
+
+/// As readSphereState(), on the (uncompressed) file contents `text`; `sourceName` is the file
+/// name used in error messages.
+SphereState parseSphereState(std::string_view text, const std::string& sourceName);
 
 /// Clumps of one template in the box [0, L]^2 x [0, H] of case B2. Member k of clump c is the
 /// sphere of centre positions[c] + scales[c] * orientations[c] * templateCentres[k] and
@@ -53,5 +59,9 @@ struct ClumpState {
 /// then k template lines `dx dy dz r`, then nc clump lines `cx cy cz qw qx qy qz scale`.
 /// A quaternion whose norm is off 1 by more than 1e-6 is rejected.
 ClumpState readClumpState(const std::filesystem::path& path);
+
+/// As readClumpState(), on the (uncompressed) file contents `text`; `sourceName` is the file
+/// name used in error messages.
+ClumpState parseClumpState(std::string_view text, const std::string& sourceName);
 
 } // namespace abrade

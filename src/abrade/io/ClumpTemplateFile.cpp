@@ -2,7 +2,8 @@
 
 #include "abrade/core/Error.hpp"
 #include "abrade/io/AtomicFile.hpp"
-#include "abrade/io/GzLineReader.hpp"
+#include "abrade/io/GzFile.hpp"
+#include "abrade/io/LineReader.hpp"
 #include "abrade/io/TextFields.hpp"
 
 #include <fmt/format.h>
@@ -46,11 +47,12 @@ Real boundingRadiusOf(const std::vector<Sphere>& spheres) {
 
 class TemplateParser {
 public:
-    explicit TemplateParser(const std::filesystem::path& path) : m_reader(path) {}
+    TemplateParser(std::string_view text, const std::string& sourceName)
+        : m_reader(text, sourceName) {}
 
     ClumpTemplate parse() {
         readHeader();
-        std::string line;
+        std::string_view line;
         while (m_reader.nextLine(line)) {
             const std::string_view text = trimmed(line);
             if (text.empty() || text.front() == '#') continue;
@@ -69,12 +71,11 @@ public:
 
 private:
     [[noreturn]] void fail(std::string_view what, long line = 0) const {
-        throw InputError(fmt::format("{}:{}: {}", m_reader.path().string(),
-                                     line > 0 ? line : m_reader.lineNumber(), what));
+        m_reader.fail(line > 0 ? line : m_reader.lineNumber(), what);
     }
 
     void readHeader() {
-        std::string line;
+        std::string_view line;
         if (!m_reader.nextLine(line)) {
             fail(fmt::format("expected the header '{}', found an empty file", kClumpTemplateHeader),
                  1);
@@ -200,7 +201,7 @@ private:
         m_shape.maxRadius = hi->radius;
     }
 
-    GzLineReader m_reader;
+    LineReader m_reader;
     ClumpTemplate m_shape{};
     std::size_t m_count = 0;
     long m_volumeLine = 0, m_momentsLine = 0, m_boundingLine = 0, m_countLine = 0;
@@ -247,7 +248,11 @@ void saveClumpTemplate(const std::filesystem::path& path, const ClumpTemplate& s
 }
 
 ClumpTemplate loadClumpTemplate(const std::filesystem::path& path) {
-    return TemplateParser(path).parse();
+    return parseClumpTemplate(readPlainOrGzipFile(path), path.string());
+}
+
+ClumpTemplate parseClumpTemplate(std::string_view text, const std::string& sourceName) {
+    return TemplateParser(text, sourceName).parse();
 }
 
 } // namespace abrade

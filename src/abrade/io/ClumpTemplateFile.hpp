@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace abrade {
 
@@ -29,5 +30,9 @@ void saveClumpTemplate(const std::filesystem::path& path, const ClumpTemplate& s
 /// minRadius and maxRadius are taken from the spheres. Throws InputError "FILE:LINE:
 /// expected ...".
 ClumpTemplate loadClumpTemplate(const std::filesystem::path& path);
+
+/// As loadClumpTemplate(), on the (uncompressed) file contents `text`; `sourceName` is the
+/// file name used in error messages.
+ClumpTemplate parseClumpTemplate(std::string_view text, const std::string& sourceName);
 
 } // namespace abrade

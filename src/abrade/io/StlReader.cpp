@@ -29,15 +29,17 @@ constexpr std::size_t kBinaryHeaderBytes = 84;
 constexpr std::size_t kBinaryCountOffset = 80;
 constexpr std::size_t kBinaryTriangleBytes = 50;
 
-[[noreturn]] void fail(const std::filesystem::path& path, std::string_view what) {
-    throw InputError(fmt::format("{}: {}", path.string(), what));
+[[noreturn]] void fail(std::string_view source, std::string_view what) {
+    throw InputError(fmt::format("{}: {}", source, what));
 }
 
 std::string readAllBytes(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, fmt::format("cannot open: {}", std::generic_category().message(errno)));
+    if (!in) {
+        fail(path.string(), fmt::format("cannot open: {}", std::generic_category().message(errno)));
+    }
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) fail(path, "read error");
+    if (in.bad()) fail(path.string(), "read error");
     return bytes;
 }
 
@@ -74,11 +76,11 @@ bool looksLikeAsciiStl(std::string_view bytes) {
 /// Corners of all triangles, three per triangle, before welding.
 using Corners = std::vector<Vec3>;
 
-Corners readBinary(const std::filesystem::path& path, std::string_view bytes) {
+Corners readBinary(std::string_view source, std::string_view bytes) {
     if (bytes.size() < kBinaryHeaderBytes) {
-        fail(path, fmt::format("truncated binary STL: {} bytes, shorter than the {}-byte "
-                               "header (and not an ASCII STL beginning with 'solid')",
-                               bytes.size(), kBinaryHeaderBytes));
+        fail(source, fmt::format("truncated binary STL: {} bytes, shorter than the {}-byte "
+                                 "header (and not an ASCII STL beginning with 'solid')",
+                                 bytes.size(), kBinaryHeaderBytes));
     }
     const std::uint64_t count = littleEndianU32(bytes.data() + kBinaryCountOffset);
     const std::uint64_t expected = kBinaryHeaderBytes + kBinaryTriangleBytes * count;
@@ -86,22 +88,22 @@ Corners readBinary(const std::filesystem::path& path, std::string_view bytes) {
     const std::uint64_t whole = body / kBinaryTriangleBytes;
     if (bytes.size() != expected) {
         if (body % kBinaryTriangleBytes != 0 && bytes.size() < expected) {
-            fail(path, fmt::format("truncated binary STL: the header says {} triangles "
-                                   "({} bytes), the file has {} bytes and ends inside "
-                                   "triangle {}",
-                                   count, expected, bytes.size(), whole));
+            fail(source, fmt::format("truncated binary STL: the header says {} triangles "
+                                     "({} bytes), the file has {} bytes and ends inside "
+                                     "triangle {}",
+                                     count, expected, bytes.size(), whole));
         }
         if (body % kBinaryTriangleBytes != 0) {
-            fail(path, fmt::format("binary STL of {} bytes: expected 84 + 50 n bytes; the "
-                                   "header says n = {} ({} bytes)",
-                                   bytes.size(), count, expected));
+            fail(source, fmt::format("binary STL of {} bytes: expected 84 + 50 n bytes; the "
+                                     "header says n = {} ({} bytes)",
+                                     bytes.size(), count, expected));
         }
-        fail(path, fmt::format("wrong triangle count in the binary STL header: it says {} "
-                               "triangles, the file size ({} bytes = 84 + 50 x {}) holds {}{}",
-                               count, bytes.size(), whole, whole,
-                               whole < count ? " (or the file is truncated)" : ""));
+        fail(source, fmt::format("wrong triangle count in the binary STL header: it says {} "
+                                 "triangles, the file size ({} bytes = 84 + 50 x {}) holds {}{}",
+                                 count, bytes.size(), whole, whole,
+                                 whole < count ? " (or the file is truncated)" : ""));
     }
-    if (count == 0) fail(path, "binary STL with no triangles: expected at least one");
+    if (count == 0) fail(source, "binary STL with no triangles: expected at least one");
 
     Corners corners;
     corners.reserve(3 * count);
@@ -115,9 +117,9 @@ Corners readBinary(const std::filesystem::path& path, std::string_view bytes) {
                 p[a] = static_cast<Real>(std::bit_cast<float>(raw));
             }
             if (!p.allFinite()) {
-                fail(path, fmt::format("triangle {} (counting from 0), corner {}: coordinates "
-                                       "({}, {}, {}) are not finite",
-                                       t, k, p.x(), p.y(), p.z()));
+                fail(source, fmt::format("triangle {} (counting from 0), corner {}: coordinates "
+                                         "({}, {}, {}) are not finite",
+                                         t, k, p.x(), p.y(), p.z()));
             }
             corners.push_back(p);
         }
@@ -128,8 +130,7 @@ Corners readBinary(const std::filesystem::path& path, std::string_view bytes) {
 /// Whitespace-separated tokens of an ASCII STL with their line numbers.
 class Tokenizer {
 public:
-    Tokenizer(const std::filesystem::path& path, std::string_view text)
-        : m_path(path), m_text(text) {}
+    Tokenizer(std::string_view source, std::string_view text) : m_source(source), m_text(text) {}
 
     /// The next token, or an empty view at the end of the text.
     std::string_view next() {
@@ -157,7 +158,7 @@ public:
     long line() const { return m_tokenLine; }
 
     [[noreturn]] void fail(std::string_view what) const {
-        throw InputError(fmt::format("{}:{}: {}", m_path.string(), m_tokenLine, what));
+        throw InputError(fmt::format("{}:{}: {}", m_source, m_tokenLine, what));
     }
 
     void expect(std::string_view keyword, std::string_view context) {
@@ -193,7 +194,7 @@ private:
         }
     }
 
-    const std::filesystem::path& m_path;
+    std::string_view m_source;
     std::string_view m_text;
     std::size_t m_pos = 0;
     long m_line = 1;
@@ -204,8 +205,8 @@ private:
 ///   solid [name] { facet normal n n n  outer loop  (vertex x y z){3}  endloop  endfacet }
 ///   endsolid [name]
 /// Keywords are matched ignoring case (some exporters write upper case).
-Corners readAscii(const std::filesystem::path& path, std::string_view text) {
-    Tokenizer tokens(path, text);
+Corners readAscii(std::string_view source, std::string_view text) {
+    Tokenizer tokens(source, text);
     Corners corners;
     while (!tokens.atEnd()) {
         tokens.expect("solid", "to begin a solid");
@@ -248,7 +249,7 @@ Corners readAscii(const std::filesystem::path& path, std::string_view text) {
             tokens.expect("endfacet", "after 'endloop'");
         }
     }
-    if (corners.empty()) fail(path, "ASCII STL with no facets: expected at least one");
+    if (corners.empty()) fail(source, "ASCII STL with no facets: expected at least one");
     return corners;
 }
 
@@ -270,11 +271,11 @@ struct CellHash {
 /// Welds corners within kStlWeldRelativeTolerance x (bounding-box diagonal) into vertices:
 /// each corner joins the nearest earlier vertex within the tolerance (searched in the 27
 /// grid cells of edge = tolerance around it), or becomes a new vertex.
-TriangleMesh weld(const std::filesystem::path& path, const Corners& corners) {
+TriangleMesh weld(std::string_view source, const Corners& corners) {
     constexpr auto kMaxIndex = static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
     if (corners.size() > kMaxIndex) {
-        fail(path, fmt::format("{} triangles: at most {} are supported", corners.size() / 3,
-                               kMaxIndex / 3));
+        fail(source, fmt::format("{} triangles: at most {} are supported", corners.size() / 3,
+                                 kMaxIndex / 3));
     }
     Vec3 lo = corners.front(), hi = corners.front();
     for (const Vec3& p : corners) {
@@ -327,8 +328,11 @@ TriangleMesh weld(const std::filesystem::path& path, const Corners& corners) {
 } // namespace
 
 TriangleMesh readStl(const std::filesystem::path& path) {
-    const std::string bytes = readAllBytes(path);
-    if (bytes.empty()) fail(path, "empty file: expected an ASCII or binary STL");
+    return parseStl(readAllBytes(path), path.string());
+}
+
+TriangleMesh parseStl(std::string_view bytes, const std::string& sourceName) {
+    if (bytes.empty()) fail(sourceName, "empty file: expected an ASCII or binary STL");
     const bool sizeSaysBinary =
         bytes.size() >= kBinaryHeaderBytes &&
         bytes.size() == kBinaryHeaderBytes +
@@ -337,9 +341,10 @@ TriangleMesh readStl(const std::filesystem::path& path) {
     // A binary header may itself begin with "solid", so the size rule decides first; an
     // ASCII file cannot meet it by accident (bytes 80-83 of text make a count of at least
     // 0x09090909, i.e. a file of over 7 GB).
-    const Corners corners = !sizeSaysBinary && looksLikeAsciiStl(bytes) ? readAscii(path, bytes)
-                                                                        : readBinary(path, bytes);
-    return weld(path, corners);
+    const Corners corners = !sizeSaysBinary && looksLikeAsciiStl(bytes)
+                                ? readAscii(sourceName, bytes)
+                                : readBinary(sourceName, bytes);
+    return weld(sourceName, corners);
 }
 
 } // namespace abrade

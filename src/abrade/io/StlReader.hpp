@@ -5,6 +5,8 @@
 #include "abrade/shape/TriangleMesh.hpp"
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace abrade {
 
@@ -26,5 +28,9 @@ inline constexpr Real kStlWeldRelativeTolerance = 1e-7;
 /// truncated binary, a header count that does not match the size, bad ASCII syntax (with the
 /// line), a NaN or infinite coordinate (with the line or the triangle index), no triangles.
 TriangleMesh readStl(const std::filesystem::path& path);
+
+/// As readStl(), on the file contents `bytes`; `sourceName` is the file name used in error
+/// messages.
+TriangleMesh parseStl(std::string_view bytes, const std::string& sourceName);
 
 } // namespace abrade

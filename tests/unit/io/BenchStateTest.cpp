@@ -1,6 +1,7 @@
 #include "abrade/io/BenchState.hpp"
 
 #include "abrade/core/Error.hpp"
+#include "support/InputErrorMessage.hpp"
 
 #include "IoTestSupport.hpp"
 
@@ -117,6 +118,30 @@ TEST(BenchState, TruncatedGzipGivesInputError) {
                   std::string::npos)
             << error.what();
     }
+}
+
+TEST(BenchState, ContentGivesTheSameStateAsTheFileAndItsNameInMessages) {
+    expectSampleSpheres(
+        parseSphereState(test::readFileBytes(sample("spheres_small.txt")), "inline.txt"));
+    const std::string message = test::inputErrorMessage(
+        [] { parseClumpState("# B2 NC=1 L=1 H=1 ; 1 template lines\n0 0 0 -1\n", "inline.txt"); });
+    EXPECT_EQ(message.rfind("inline.txt:2: ", 0), 0u) << message;
+}
+
+// Found by fuzzing: the readers reserved room for the header's count before reading a line,
+// so N=10^14 asked for 2.4 PB (std::bad_alloc, or an ASan allocation-size report).
+TEST(BenchState, AHugeHeaderCountIsAnInputErrorNotAnAllocation) {
+    const std::string spheres = test::inputErrorMessage(
+        [] { parseSphereState("# B1 N=100000000000000 L=2 H=2 ; x\n0 0 0 1\n", "huge.txt"); });
+    EXPECT_NE(spheres.find("huge.txt:2: file ends after 1 sphere lines, expected 100000000000000"),
+              std::string::npos)
+        << spheres;
+    const std::string clumps = test::inputErrorMessage([] {
+        parseClumpState("# B2 NC=100000000000000 L=1 H=1 ; 1 template lines\n0 0 0 1\n",
+                        "huge.txt");
+    });
+    EXPECT_NE(clumps.find("expected 100000000000000 (NC=100000000000000)"), std::string::npos)
+        << clumps;
 }
 
 struct MalformedCase {

@@ -52,6 +52,18 @@ TEST(ClumpTemplateFile, RoundTripIsExact) {
     EXPECT_EQ(loaded.maxRadius, original.maxRadius);
 }
 
+TEST(ClumpTemplateFile, ContentGivesTheSameTemplateAndItsNameInMessages) {
+    const ClumpTemplate original = randomTemplate();
+    const ClumpTemplate parsed = parseClumpTemplate(formatClumpTemplate(original), "inline.txt");
+    ASSERT_EQ(parsed.spheres.size(), original.spheres.size());
+    EXPECT_EQ(parsed.spheres.back().centre, original.spheres.back().centre);
+    EXPECT_EQ(parsed.volume, original.volume);
+    EXPECT_EQ(parsed.boundingRadius, original.boundingRadius);
+    const std::string message = inputErrorMessage(
+        [] { parseClumpTemplate("# abrade clump template v1\nvolume = 0\n", "in.txt"); });
+    EXPECT_EQ(message.rfind("in.txt:2: expected volume > 0", 0), 0u) << message;
+}
+
 TEST(ClumpTemplateFile, FileStartsWithTheVersionHeaderAndKeys) {
     const std::string text = formatClumpTemplate(randomTemplate());
     EXPECT_EQ(text.rfind("# abrade clump template v1\n", 0), 0u);

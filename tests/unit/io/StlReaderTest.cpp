@@ -5,9 +5,11 @@
 
 #include "../shape/SolidFixtures.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
@@ -149,6 +151,35 @@ TEST(StlReader, WrongTriangleCountInTheHeaderIsAnInputError) {
               std::string::npos)
         << message;
     EXPECT_NE(message.find("holds 80"), std::string::npos) << message;
+}
+
+TEST(StlReader, HeaderCountOfTwoToThe31IsRefusedBeforeAllocating) {
+    // 2^31 and 2^32 - 1 triangles claimed by a 134-byte file: refused from the size alone
+    // (the corners of 2^31 triangles would take 150 GB).
+    for (const std::uint32_t count : {std::uint32_t{1} << 31, ~std::uint32_t{0}}) {
+        std::string bytes = binaryStlBytes(icosphere(1.0, 0)).substr(0, 84 + 50);
+        for (int b = 0; b < 4; ++b)
+            bytes[80 + b] = static_cast<char>(count >> (8 * b) & 0xff);
+        const std::string message = inputErrorMessage([&] { parseStl(bytes, "huge.stl"); });
+        EXPECT_NE(message.find(fmt::format("huge.stl: wrong triangle count in the binary STL "
+                                           "header: it says {} triangles",
+                                           count)),
+                  std::string::npos)
+            << message;
+    }
+}
+
+TEST(StlReader, ContentGivesTheSameMeshAsTheFileAndItsNameInMessages) {
+    const TriangleMesh original = icosphere(0.02, 1);
+    const std::string bytes = binaryStlBytes(original);
+    const fs::path path = scratchDirectory("stl_content") / "sphere.stl";
+    writeBytes(path, bytes);
+    const TriangleMesh fromFile = readStl(path);
+    const TriangleMesh fromContent = parseStl(bytes, "inline.stl");
+    EXPECT_EQ(fromContent.triangles, fromFile.triangles);
+    EXPECT_EQ(fromContent.vertices, fromFile.vertices);
+    const std::string message = inputErrorMessage([] { parseStl("solid s\nfacet x\n", "in.stl"); });
+    EXPECT_EQ(message.rfind("in.stl:2: expected 'normal'", 0), 0u) << message;
 }
 
 TEST(StlReader, NanCoordinateInAsciiIsAnInputErrorNamingTheLine) {
