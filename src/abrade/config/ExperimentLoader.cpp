@@ -1,5 +1,6 @@
 #include "abrade/config/ExperimentLoader.hpp"
 
+#include "abrade/config/TomlCharacters.hpp"
 #include "abrade/config/TomlReader.hpp"
 #include "abrade/core/Error.hpp"
 #include "abrade/law/RayleighTimeStep.hpp"
@@ -262,6 +263,8 @@ ExperimentConfig loadExperiment(const std::filesystem::path& path) {
 }
 
 ExperimentConfig parseExperiment(std::string_view text, const std::string& sourceName) {
+    // Keeps from toml++ the characters it would classify with undefined behaviour.
+    checkTomlCharacters(text, sourceName);
     toml::table document;
     try {
         document = toml::parse(text, std::string_view(sourceName));

@@ -225,6 +225,38 @@ TEST(ExperimentLoader, RejectsInvalidTomlAtItsPosition) {
     EXPECT_NE(message.find("invalid TOML"), std::string::npos) << message;
 }
 
+// Found by fuzzing: toml++ 3.3.0 classifies a non-ASCII character outside strings with
+// undefined behaviour (UBSan: unreachable); abrade refuses it first (TomlCharacters).
+TEST(ExperimentLoader, RejectsNonAsciiOutsideStringsAsInvalidToml) {
+    const std::string texts[] = {"\xc3\xa9", "[simulation]\xef\xbb\xaf\n",
+                                 replaced(kValid, "seed = 1", "seed = 1 \xc2\xa7")};
+    for (const std::string& text : texts) {
+        const std::string message = errorOf(text);
+        EXPECT_NE(message.find("invalid TOML: expected ASCII outside strings and comments"),
+                  std::string::npos)
+            << message;
+    }
+}
+
+TEST(ExperimentLoader, AcceptsNonAsciiInStringsCommentsAndAByteOrderMark) {
+    const std::string text =
+        "\xef\xbb\xbf" +
+        replaced(kValid, "name = \"steel\"", "name = \"acier tr\xc3\xa8s dur\" # \xc2\xa7");
+    const ExperimentConfig config = parseExperiment(text, kSource);
+    ASSERT_EQ(config.materials.size(), 2u);
+    EXPECT_EQ(config.materials[1].name, "acier tr\xc3\xa8s dur");
+}
+
+// Found by fuzzing: inputs on which toml++ 3.3.0 breaks one of its own internal assertions
+// (off in the library the build links); the parser must still report them as errors.
+TEST(ExperimentLoader, RejectsMalformedHeadersAndArraysAsInvalidToml) {
+    for (const char* text : {"[(1 ", "[[[1]]]", "[ [x]]", "y=[}"}) {
+        const std::string message = errorOf(text);
+        EXPECT_EQ(message.rfind(fmt::format("{}:1:", kSource), 0), 0u) << message;
+        EXPECT_NE(message.find("invalid TOML"), std::string::npos) << message;
+    }
+}
+
 TEST(ExperimentLoader, RejectsAnUnknownKeyAndSuggestsTheKnownOne) {
     const std::string text = replaced(kValid, "damping = 0.7", "dampin = 0.7");
     expectError(text, "dampin", "simulation.dampin", "did you mean 'damping'?");
