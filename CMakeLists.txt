@@ -11,12 +11,11 @@ endif()
 
 option(ABRADE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ABRADE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ABRADE_FUZZ "Build only the libFuzzer targets of the input parsers (fuzz/; clang)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(OpenMP REQUIRED)
 find_package(ZLIB REQUIRED)
 
 # Warnings everywhere; -ffp-contract=off keeps results independent of where the
@@ -24,6 +23,15 @@ find_package(ZLIB REQUIRED)
 # No errno from math functions and no FP traps: neither is used, and both stop the
 # compiler from vectorising the contact loop (docs/performance.md).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
+
+# The fuzz build is the parsers and their fuzz targets, nothing else (docs/reliability.md).
+if(ABRADE_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
 
 # Vector instructions: the widest of x86-64-v4 (AVX-512) and x86-64-v3 (AVX2) that this
 # machine runs, else the compiler default; ABRADE_ARCH forces a level (empty: default).

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Install, with apt-get, whatever abrade needs to build, test and plot that is not
 # already on this Debian machine. Safe to run again: it only installs what is missing.
+# With --fuzz, also what the fuzz preset needs (scripts/fuzz.sh): clang and its libFuzzer
+# and sanitizer runtimes.
 set -euo pipefail
 
 packages=(
@@ -9,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
 )
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
