@@ -1,6 +1,6 @@
 # libFuzzer targets of the input parsers (preset `fuzz`, run by scripts/fuzz.sh). Only the
 # library sources the parsers need are compiled, with coverage instrumentation and ASan +
-# UBSan, so the build takes a minute rather than the whole library's twelve.
+# UBSan: about 80 s of CPU, not the twelve minutes of the sanitize preset on 2 cores.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "ABRADE_FUZZ needs clang (libFuzzer); use `cmake --preset fuzz`")
 endif()
@@ -36,8 +36,13 @@ target_link_libraries(abrade_parsers PUBLIC Eigen3::Eigen fmt::fmt ZLIB::ZLIB)
 target_compile_options(abrade_parsers PUBLIC ${ABRADE_SANITIZERS} -fsanitize=fuzzer-no-link)
 target_link_options(abrade_parsers PUBLIC ${ABRADE_SANITIZERS})
 
+# Parsed once for all files: these headers are about half of the build's time.
+target_precompile_headers(abrade_parsers PRIVATE <Eigen/Core> <fmt/format.h> <algorithm> <string>
+                                                 <string_view> <vector>)
+
 foreach(target Experiment Stl ClumpTemplate BenchState)
   add_executable(Fuzz${target} Fuzz${target}.cpp)
   target_link_libraries(Fuzz${target} PRIVATE abrade_parsers)
+  target_precompile_headers(Fuzz${target} REUSE_FROM abrade_parsers)
   target_link_options(Fuzz${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
