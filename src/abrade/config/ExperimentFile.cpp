@@ -1,5 +1,6 @@
 #include "abrade/config/ExperimentFile.hpp"
 
+#include "abrade/config/TomlCharacters.hpp"
 #include "abrade/config/TomlReader.hpp"
 #include "abrade/core/Error.hpp"
 
@@ -38,6 +39,8 @@ std::string readExperimentFile(const std::filesystem::path& path) {
 }
 
 toml::table parseToml(std::string_view text, const std::string& sourceName) {
+    // Keeps from toml++ the characters it would classify with undefined behaviour.
+    checkTomlCharacters(text, sourceName);
     try {
         return toml::parse(text, std::string_view(sourceName));
     } catch (const toml::parse_error& error) {
