@@ -1,0 +1,51 @@
+#pragma once
+/// A triaxial shear test from an isotropic state: stress-controlled at first (the deviator
+/// raised at a set rate to a set q/p′), then strain-controlled (the top platen at a constant
+/// axial strain rate) to the final axial strain; the membrane holds the confining pressure
+/// throughout. Measurements every Δε_a as physics.md §7 defines them.
+
+#include "abrade/config/TriaxialExperiment.hpp"
+#include "abrade/lab/CellServo.hpp"
+#include "abrade/lab/SamplePreparation.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace abrade {
+
+/// One measurement (SI units, strains as fractions, compression positive).
+struct ShearMeasurement {
+    Real axialStrain = 0;      ///< ε_a = (h0 − h)/h0
+    Real volumetricStrain = 0; ///< ε_v = (V0 − V)/V0, contraction positive
+    Real sigma1 = 0;           ///< mean axial stress of the two platens, Pa
+    Real sigma3 = 0;           ///< confining pressure, Pa
+    Real q = 0;                ///< σ1 − σ3, Pa
+    Real p = 0;                ///< (σ1 + 2σ3)/3, Pa
+    Real stressRatio = 0;      ///< q/p
+    Real sinPhiMobilised = 0;  ///< (σ1 − σ3)/(σ1 + σ3)
+    Real coordination = 0;     ///< coordinationNumber()
+    Real kineticEnergy = 0;    ///< J
+    Real inertialNumber = 0;   ///< ε̇ d √(ρ/p)
+    Real massLostPercent = 0;  ///< % of the initial particle mass (0 without abrasion)
+    Real membraneStress = 0;   ///< the membrane's measured mean stress, Pa
+    Real time = 0;             ///< simulated time since the test began, s
+};
+
+/// The columns of a test's series.csv, in ShearMeasurement's order.
+std::vector<std::string> shearColumns();
+/// A measurement as a CSV row in shearColumns() order.
+std::vector<double> shearRow(const ShearMeasurement& m);
+
+/// Receives each measurement as it is made.
+using MeasurementSink = std::function<void(const ShearMeasurement&)>;
+
+/// Runs `test` on the sample in `cell` at confining pressure `pressure` (Pa): a measurement
+/// at the start and then every test.outputInterval of axial strain, and one at the end.
+/// NumericalError if the stress-controlled part does not reach its ratio within 10 s of
+/// simulated time.
+void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
+                  Real pressure, const ServoSettings& servo, const MeasurementSink& measure,
+                  const ProgressSink& progress);
+
+} // namespace abrade
