@@ -50,3 +50,11 @@ set_tests_properties(cli_same_csv_for_1_and_2_threads PROPERTIES ENVIRONMENT OMP
 add_test(NAME cli_shape_stl
          COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DOUT=${ABRADE_CLI_OUT}/shape
                  -P ${ABRADE_CLI_DIR}/expect_shape.cmake)
+
+# The triaxial sequence: sample, two stages, two tests as parallel processes; resumed after
+# losing a checkpoint and a result, the series are the same bit for bit.
+add_test(NAME cli_triaxial_jobs_and_resume
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
+                 -DINPUT=${ABRADE_CLI_DIR}/good/triaxial-tiny.toml -DOUT=${ABRADE_CLI_OUT}/triaxial
+                 -P ${ABRADE_CLI_DIR}/expect_triaxial_resume.cmake)
+set_tests_properties(cli_triaxial_jobs_and_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

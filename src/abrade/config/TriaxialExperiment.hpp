@@ -112,6 +112,12 @@ struct CellConfig {
     MaterialId platenMaterial = 0;
     /// Material of the membrane (default: the particles').
     MaterialId membraneMaterial = 0;
+    /// Fraction of its force error a servo corrects per step, in (0, 1) (docs/triaxial-cell.md).
+    Real servoRelaxation = 0.2;
+    /// Largest speed of a membrane vertex, m/s.
+    Real membraneMaxSpeed = 0.02;
+    /// Largest speed of a servo-controlled platen, m/s.
+    Real platenMaxSpeed = 0.02;
 };
 
 /// [output] of a triaxial experiment.

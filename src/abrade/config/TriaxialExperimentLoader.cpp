@@ -133,7 +133,8 @@ CellConfig parseCell(const TomlReader& root, const std::vector<MaterialConfig>& 
     CellConfig cell;
     cell.platenMaterial = cell.membraneMaterial = particleMaterial;
     const std::optional<TomlReader> section = root.optionalTable(
-        "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material"});
+        "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material",
+                 "servo_relaxation", "membrane_max_speed", "platen_max_speed"});
     if (!section) return cell;
     cell.membraneAround = int(section->optionalInteger("membrane_around", 8, 4096).value_or(48));
     cell.membraneRows = int(section->optionalInteger("membrane_rows", 1, 4096).value_or(45));
@@ -141,6 +142,12 @@ CellConfig parseCell(const TomlReader& root, const std::vector<MaterialConfig>& 
         cell.platenMaterial = materialByName(*section, "platen_material", materials);
     if (section->has("membrane_material"))
         cell.membraneMaterial = materialByName(*section, "membrane_material", materials);
+    cell.servoRelaxation =
+        section->optionalReal("servo_relaxation", kOpenFraction).value_or(cell.servoRelaxation);
+    cell.membraneMaxSpeed = section->optionalReal("membrane_max_speed", Interval::positive())
+                                .value_or(cell.membraneMaxSpeed);
+    cell.platenMaxSpeed = section->optionalReal("platen_max_speed", Interval::positive())
+                              .value_or(cell.platenMaxSpeed);
     return cell;
 }
 

@@ -46,18 +46,23 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     }
 }
 
+Vec3 MembraneServo::servoAreaVector(std::size_t v) const {
+    Vec3 a = m_areaVectors[v];
+    const std::size_t ring = std::size_t(m_cell.around);
+    // The end rings stay on the platens: they move, and carry pressure, horizontally.
+    if (v < ring || v >= std::size_t(m_cell.rows) * ring) a.z() = 0;
+    return a;
+}
+
 const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
     updateGeometry(sim);
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
-    const std::size_t ringSize = std::size_t(m_cell.around);
-    const std::size_t topRing = std::size_t(m_cell.rows) * ringSize;
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
     for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        Vec3 n = m_areaVectors[v];
-        if (v < ringSize || v >= topRing) n.z() = 0; // end rings stay on the platens
-        const Real area = n.norm();
-        n /= area;
+        const Vec3 a = servoAreaVector(v);
+        const Real area = a.norm();
+        const Vec3 n = a / area;
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
         const Real excess = forces[v].dot(n) - pressure * area;
         const Real cap = m_settings.membraneMaxSpeed;
@@ -77,8 +82,10 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
     s.least = std::numeric_limits<Real>::infinity();
     s.largest = -s.least;
     for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        const Real a = m_areaVectors[v].norm();
-        const Real f = forces[v].dot(m_areaVectors[v] / a);
+        // The same normal and area the servo balances, so that a converged servo reads p.
+        const Vec3 av = servoAreaVector(v);
+        const Real a = av.norm();
+        const Real f = forces[v].dot(av / a);
         force += f;
         area += a;
         const Real local = f / a;

@@ -46,11 +46,14 @@ public:
     /// pressure. A vertex without contacts moves in at the cap.
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
-    /// The normal stress the particles exert on the membrane (last step).
+    /// The normal stress the particles exert on the membrane (last step), over the normals
+    /// and areas the servo balances (the end rings' horizontal parts).
     MembraneStress stress(const Simulation& sim);
 
 private:
     void updateGeometry(const Simulation& sim);
+    /// The area vector vertex v balances the pressure over (horizontal for the end rings).
+    Vec3 servoAreaVector(std::size_t v) const;
 
     TriaxialCell m_cell;
     ServoSettings m_settings;
