@@ -3,6 +3,9 @@
 
 #include "abrade/core/Types.hpp"
 
+#include <span>
+#include <string_view>
+
 namespace abrade {
 
 /// A sphere: centre (m) in the frame of the owning container, radius (m, > 0).
@@ -13,5 +16,9 @@ struct Sphere {
     /// Radius, m.
     Real radius;
 };
+
+/// Checks every sphere of a list: a finite centre and a positive finite radius. Throws
+/// InputError "`what` I: ..." for the first sphere I that fails.
+void validateSpheres(std::span<const Sphere> spheres, std::string_view what);
 
 } // namespace abrade

@@ -63,17 +63,7 @@ struct VoxelSums {
 
 void validate(std::span<const Sphere> spheres, Real density, const VoxelOptions& options) {
     if (spheres.empty()) throw InputError("sphere list is empty: expected at least one sphere");
-    for (std::size_t i = 0; i < spheres.size(); ++i) {
-        const Sphere& s = spheres[i];
-        if (!s.centre.allFinite()) {
-            throw InputError(fmt::format("sphere {}: centre ({}, {}, {}) is not finite", i,
-                                         s.centre.x(), s.centre.y(), s.centre.z()));
-        }
-        if (!std::isfinite(s.radius) || s.radius <= 0.0) {
-            throw InputError(fmt::format(
-                "sphere {}: radius {} m, expected a positive finite radius", i, s.radius));
-        }
-    }
+    validateSpheres(spheres, "sphere");
     if (!std::isfinite(density) || density <= 0.0) {
         throw InputError(
             fmt::format("density {} kg/m^3, expected a positive finite density", density));
