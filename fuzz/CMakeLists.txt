@@ -26,6 +26,7 @@ add_library(abrade_parsers STATIC
   ${PROJECT_SOURCE_DIR}/src/abrade/io/TextFields.cpp
   ${PROJECT_SOURCE_DIR}/src/abrade/lab/Grading.cpp
   ${PROJECT_SOURCE_DIR}/src/abrade/shape/MeshSolid.cpp
+  ${PROJECT_SOURCE_DIR}/src/abrade/shape/Sphere.cpp
   ${PROJECT_SOURCE_DIR}/src/abrade/shape/TriangleMesh.cpp
   ${PROJECT_SOURCE_DIR}/src/abrade/shape/UnionMassProperties.cpp)
 target_include_directories(abrade_parsers PUBLIC ${PROJECT_SOURCE_DIR}/src)
