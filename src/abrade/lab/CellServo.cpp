@@ -74,6 +74,14 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
     return m_velocities;
 }
 
+void MembraneServo::drive(Simulation& sim, Real pressure, Real topSpeed) {
+    velocities(sim, pressure);
+    for (std::size_t v = 0; v < m_velocities.size(); ++v)
+        m_velocities[v] += ringAxialVelocity(m_cell, v, topSpeed);
+    sim.setPlaneVelocity(m_cell.top, Vec3(0, 0, topSpeed));
+    sim.setMeshVertexVelocities(m_cell.membrane, m_velocities);
+}
+
 MembraneStress MembraneServo::stress(const Simulation& sim) {
     updateGeometry(sim);
     const auto forces = sim.meshVertexForces(m_cell.membrane);

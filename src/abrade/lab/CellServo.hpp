@@ -39,6 +39,16 @@ class MembraneServo {
 public:
     MembraneServo(const TriaxialCell& cell, const ServoSettings& settings);
 
+    /// One servo step of the cell: the top platen at `topSpeed` (m/s along z) and every
+    /// membrane vertex at its ring's axial velocity (ringAxialVelocity) plus its servo
+    /// velocity for `pressure`. Reuses the servo's buffer: nothing is allocated per step.
+    void drive(Simulation& sim, Real pressure, Real topSpeed);
+
+    /// The normal stress the particles exert on the membrane (last step), over the normals
+    /// and areas the servo balances (the end rings' horizontal parts).
+    MembraneStress stress(const Simulation& sim);
+
+private:
     /// The servo velocity of every membrane vertex for confining pressure `pressure` (Pa),
     /// from the forces and contacts of the last step: along the vertex normal (horizontal for
     /// the end rings, which stay on the platens), magnitude relaxation · (F_c·n − p A_v) /
@@ -46,11 +56,6 @@ public:
     /// pressure. A vertex without contacts moves in at the cap.
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
-    /// The normal stress the particles exert on the membrane (last step), over the normals
-    /// and areas the servo balances (the end rings' horizontal parts).
-    MembraneStress stress(const Simulation& sim);
-
-private:
     void updateGeometry(const Simulation& sim);
     /// The area vector vertex v balances the pressure over (horizontal for the end rings).
     Vec3 servoAreaVector(std::size_t v) const;

@@ -32,8 +32,7 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
     IsotropicResult result;
     while (true) {
         for (int k = 0; k < kCheckInterval; ++k) {
-            const std::vector<Vec3>& vertices = membrane.velocities(sim, p);
-            setCellMotion(sim, cell, topPlatenServoSpeed(sim, cell, p, servo), vertices);
+            membrane.drive(sim, p, topPlatenServoSpeed(sim, cell, p, servo));
             sim.step();
         }
         result.membrane = membrane.stress(sim);

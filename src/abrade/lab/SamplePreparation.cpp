@@ -43,7 +43,7 @@ public:
         while (true) {
             m_sim.run(kCheckInterval);
             const Real ratio = largestUnbalancedOverWeight(m_sim);
-            report(phase, m_sim.stats());
+            report(phase);
             if (ratio < restRatio) return;
             if (m_sim.time() > end)
                 throw NumericalError(fmt::format(
@@ -69,7 +69,7 @@ public:
                 setCellMotion(m_sim, m_cell, -speed, {});
             }
             if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress)) break;
-            report("compaction", m_sim.stats());
+            report("compaction");
             if (m_sim.time() > end)
                 throw NumericalError(fmt::format(
                     "sample preparation, compaction: the top platen did not reach the height "
@@ -80,10 +80,12 @@ public:
     }
 
 private:
-    void report(const std::string& phase, const SimulationStats& stats) {
+    // The stats cost a pass over bodies and contacts: taken only when a line is printed.
+    void report(const std::string& phase) {
         const auto now = Clock::now();
         if (now - m_last < kProgressEvery) return;
         m_last = now;
+        const SimulationStats stats = m_sim.stats();
         m_progress(fmt::format("[sample] {}: t = {:.4f} s, step {} (dt {:.3g} s), unbalanced "
                                "{:.3g}, kinetic {:.3g} J, height {:.4f} m, top stress {:.3g} Pa",
                                phase, m_sim.time(), m_sim.stepCount(), m_sim.currentTimeStep(),

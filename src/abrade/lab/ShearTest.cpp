@@ -136,8 +136,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         const Real start = sim.time();
         while (true) {
             const Real target = pressure + test.deviatorRate * (sim.time() - start);
-            setCellMotion(sim, cell, topPlatenServoSpeed(sim, cell, target, servo),
-                          membrane.velocities(sim, pressure));
+            membrane.drive(sim, pressure, topPlatenServoSpeed(sim, cell, target, servo));
             sim.step();
             maybeMeasure(false, "stress-controlled");
             const auto [bottom, top] = platenStresses(sim, cell);
@@ -155,7 +154,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     // Strain-controlled: the top platen at −ε̇ h0.
     const Real speed = -test.axialStrainRate * gauge.initialHeight();
     while (gauge.axialStrain(sim) < test.finalAxialStrain) {
-        setCellMotion(sim, cell, speed, membrane.velocities(sim, pressure));
+        membrane.drive(sim, pressure, speed);
         sim.step();
         maybeMeasure(false, "strain-controlled");
     }

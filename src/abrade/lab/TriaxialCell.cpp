@@ -44,8 +44,7 @@ void setCellMotion(Simulation& sim, const TriaxialCell& cell, Real topSpeed,
     sim.setPlaneVelocity(cell.top, Vec3(0, 0, topSpeed));
     std::vector<Vec3> velocities(count);
     for (std::size_t v = 0; v < count; ++v) {
-        const Real ring = Real(v / std::size_t(cell.around));
-        velocities[v] = Vec3(0, 0, topSpeed * ring / cell.rows);
+        velocities[v] = ringAxialVelocity(cell, v, topSpeed);
         if (!servoVelocities.empty()) velocities[v] += servoVelocities[v];
     }
     sim.setMeshVertexVelocities(cell.membrane, velocities);

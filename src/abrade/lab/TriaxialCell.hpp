@@ -36,6 +36,13 @@ Real platenArea(const TriaxialCell& cell);
 /// {bottom, top}.
 std::pair<Real, Real> platenStresses(const Simulation& sim, const TriaxialCell& cell);
 
+/// The axial velocity of membrane vertex v when the top platen moves at topSpeed (bottom
+/// fixed): its ring's share ring/rows of the platen's, so the end rings ride with the platens.
+inline Vec3 ringAxialVelocity(const TriaxialCell& cell, std::size_t v, Real topSpeed) {
+    const Real ring = Real(v / std::size_t(cell.around));
+    return Vec3(0, 0, topSpeed * ring / cell.rows);
+}
+
 /// Sets the top platen moving at `topSpeed` (m/s along z; negative compresses) with the
 /// bottom one fixed, and every membrane vertex moving with the axial velocity of its ring
 /// interpolated between the platens (so the end rings ride with them) plus the servo velocity

@@ -31,7 +31,8 @@ TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
     const IsotropicResult r =
         compressIsotropically(sim, sample.cell, stage, servo, [](const std::string&) {});
 
-    // The stage's own convergence test, checked independently from the walls' forces.
+    // The stage's convergence test, read back: the membrane through the stage's own measure
+    // (MembraneServo::stress), the platens from the walls' forces.
     const Real p = stage.pressure;
     EXPECT_NEAR(r.membrane.mean, p, 0.01 * p);
     EXPECT_NEAR(platenStresses(sim, sample.cell).second, p, 0.01 * p);

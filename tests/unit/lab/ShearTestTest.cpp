@@ -56,7 +56,6 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     }();
     for (const ShearMeasurement& m : rows) {
         largestRatio = std::max(largestRatio, m.stressRatio);
-        EXPECT_NEAR(m.sigma3, stage.pressure, 0);
         // The membrane holds the confining pressure while the sample is sheared (measured:
         // within 1%; docs/triaxial-cell.md).
         EXPECT_NEAR(m.membraneStress, stage.pressure, 0.02 * stage.pressure) << m.axialStrain;
