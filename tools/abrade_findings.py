@@ -1,0 +1,272 @@
+"""The paper's findings (a)–(e) (issue 6) evaluated on a run: each gives its criterion, the
+numbers measured from the CSVs and a verdict. The criteria and why they were chosen are in
+docs/plots-and-report.md; the thresholds are the constants below.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from abrade_rundata import common_grid, min_volume_index, on_grid
+
+REPRODUCED = "reproduced"
+NOT_REPRODUCED = "not reproduced"
+
+# (a), (e): curves or values "the same" when within this fraction of their mean.
+SAME_TOLERANCE = 0.05
+# (a): εv curves "the same" when within this fraction of the mean curve's excursion.
+VOLUME_TOLERANCE = 0.10
+# (a): the comparison starts here, past the small-strain part where stiffness differs.
+COMPARE_FROM = 0.02
+# (b): "early" q/p: the mean over rows with 0 < εa <= this.
+EARLY_UNTIL = 0.02
+# (d): the mass ratio must be within this fraction of the ratio of the wear coefficients.
+RATIO_TOLERANCE = 0.30
+# (d): the paper's bound on the total mass lost (% of the sample mass).
+MASS_LIMIT_PCT = 0.5
+
+
+def not_evaluated(missing):
+    """The verdict when the run lacks the data a finding needs."""
+    return f"not evaluated (missing data: {missing})"
+
+
+@dataclass
+class Finding:
+    """One finding: the paper's claim, the criterion, the measured numbers and the verdict."""
+
+    key: str
+    claim: str
+    criterion: str
+    verdict: str = ""
+    numbers: list = field(default_factory=list)
+
+
+def pct(value):
+    """A strain or fraction as a percentage with two decimals."""
+    return f"{100 * value:.2f} %"
+
+
+def k_text(k):
+    """A wear coefficient as written in the report."""
+    return "0" if k == 0 else f"{k:g} m²/N"
+
+
+def kpa(test):
+    """The confining pressure of a test in kPa."""
+    return f"{test.confining_pressure / 1e3:g} kPa"
+
+
+def strictly_decreasing(values):
+    """True when each value is below the one before it."""
+    return all(b < a for a, b in zip(values, values[1:]))
+
+
+def by_pressure(run):
+    """{σ3: [tests at that σ3, in order of increasing k]} over all series."""
+    groups = {}
+    for series in sorted(run.series, key=lambda s: s.wear_coefficient):
+        for test in series.tests:
+            groups.setdefault(test.confining_pressure, []).append(test)
+    return groups
+
+
+def _largest_deviation(curves):
+    mean = curves.mean(axis=0)
+    return np.abs(curves - mean), mean
+
+
+def finding_a(run):
+    """(a) Without abrasion q/p and εv do not depend on σ3."""
+    f = Finding("a", "without abrasion, q/p and εv do not depend on σ3",
+                f"for k = 0, every q/p curve (±4-point moving average) lies within "
+                f"±{SAME_TOLERANCE:.0%} of the mean curve for εa ≥ {pct(COMPARE_FROM)}, and every "
+                f"εv curve within ±{VOLUME_TOLERANCE:.0%} of the mean εv curve's excursion "
+                f"(its max − min), over the εa range all tests cover")
+    series = [s for s in run.series if s.wear_coefficient == 0 and len(s.tests) >= 2]
+    if not series:
+        f.verdict = not_evaluated("no k = 0 series with two or more tests")
+        return f
+    passed = True
+    for s in series:
+        grid = common_grid(s.tests)
+        late = grid[grid >= COMPARE_FROM]
+        if len(late) < 2:
+            f.verdict = not_evaluated(f"the tests of {s.name} do not all go beyond "
+                                      f"εa = {pct(COMPARE_FROM)}")
+            return f
+        ratio = np.array([on_grid(t, "stress_ratio", late) for t in s.tests])
+        volume = np.array([on_grid(t, "volumetric_strain", grid) for t in s.tests])
+        ratio_dev, ratio_mean = _largest_deviation(ratio)
+        ratio_worst = np.unravel_index(np.argmax(ratio_dev / ratio_mean), ratio.shape)
+        relative = float((ratio_dev / ratio_mean)[ratio_worst])
+        volume_dev, volume_mean = _largest_deviation(volume)
+        excursion = float(volume_mean.max() - volume_mean.min())
+        volume_worst = np.unravel_index(np.argmax(volume_dev), volume.shape)
+        volume_relative = float(volume_dev[volume_worst]) / excursion if excursion > 0 else 0.0
+        f.numbers.append(
+            f"{s.name}: q/p largest deviation {relative:.1%} of the mean "
+            f"({kpa(s.tests[ratio_worst[0]])} at εa = {pct(late[ratio_worst[1]])}), over "
+            f"εa {pct(late[0])}–{pct(late[-1])}")
+        f.numbers.append(
+            f"{s.name}: εv largest deviation {pct(volume_dev[volume_worst])} "
+            f"= {volume_relative:.1%} of the mean curve's excursion {pct(excursion)} "
+            f"({kpa(s.tests[volume_worst[0]])} at εa = {pct(grid[volume_worst[1]])})")
+        passed &= relative <= SAME_TOLERANCE and volume_relative <= VOLUME_TOLERANCE
+    f.verdict = REPRODUCED if passed else NOT_REPRODUCED
+    return f
+
+
+def early_ratio(test):
+    """Mean q/p over the rows with 0 < εa <= EARLY_UNTIL, or None if the test stops before."""
+    if test.axial[-1] < EARLY_UNTIL:
+        return None
+    rows = (test.axial > 0) & (test.axial <= EARLY_UNTIL)
+    return float(test.column("stress_ratio")[rows].mean())
+
+
+def finding_b(run):
+    """(b) With abrasion the early q/p curve flattens as σ3 rises."""
+    f = Finding("b", "with abrasion, the early q/p curve flattens as σ3 rises",
+                f"for every k > 0 series, the mean q/p over 0 < εa ≤ {pct(EARLY_UNTIL)} "
+                f"strictly decreases with σ3 (k = 0 listed for comparison)")
+    evaluated = []
+    for s in sorted(run.series, key=lambda s: s.wear_coefficient):
+        values = [(t, early_ratio(t)) for t in s.tests]
+        values = [(t, v) for t, v in values if v is not None]
+        if len(values) < 2:
+            continue
+        f.numbers.append(f"{s.name} (k = {k_text(s.wear_coefficient)}): "
+                         + ", ".join(f"{kpa(t)} {v:.3f}" for t, v in values))
+        if s.wear_coefficient > 0:
+            evaluated.append(strictly_decreasing([v for _, v in values]))
+    if not evaluated:
+        f.verdict = not_evaluated(f"no k > 0 series with two tests reaching εa = "
+                                  f"{pct(EARLY_UNTIL)}")
+    else:
+        f.verdict = REPRODUCED if all(evaluated) else NOT_REPRODUCED
+    return f
+
+
+def net_dilation(tests):
+    """−εv (smoothed, dilation positive) of each test at the largest εa all of them reach."""
+    end = min(t.axial[-1] for t in tests)
+    return end, [float(-on_grid(t, "volumetric_strain", np.array([end]))[0]) for t in tests]
+
+
+def finding_c(run):
+    """(c) Abrasion suppresses dilation, more so at higher σ3 and higher k."""
+    f = Finding("c", "abrasion suppresses dilation, more so at higher σ3 and higher k",
+                "net dilation −εv (±4-point moving average) at the largest εa the compared "
+                "tests all reach: (σ3) strictly decreases with σ3 in every k > 0 series, and "
+                "(k) strictly decreases with k at every σ3 run with two or more k")
+    checks = {"σ3": [], "k": []}
+    for s in run.series:
+        if s.wear_coefficient > 0 and len(s.tests) >= 2:
+            end, values = net_dilation(s.tests)
+            checks["σ3"].append(strictly_decreasing(values))
+            f.numbers.append(f"(σ3) {s.name} at εa = {pct(end)}: " + ", ".join(
+                f"{kpa(t)} {pct(v)}" for t, v in zip(s.tests, values)))
+    for pressure, tests in sorted(by_pressure(run).items()):
+        if len(tests) >= 2:
+            end, values = net_dilation(tests)
+            checks["k"].append(strictly_decreasing(values))
+            f.numbers.append(f"(k) σ3 = {pressure / 1e3:g} kPa at εa = {pct(end)}: " + ", ".join(
+                f"k = {k_text(t.wear_coefficient)} {pct(v)}" for t, v in zip(tests, values)))
+    missing = {"σ3": "no k > 0 series with two or more tests",
+               "k": "no σ3 run with two or more k"}
+    if not all(all(c) for c in checks.values()):
+        f.verdict = NOT_REPRODUCED
+    elif all(checks.values()):
+        f.verdict = REPRODUCED
+    else:
+        f.verdict = not_evaluated("; ".join(missing[c] for c in checks if not checks[c]))
+    return f
+
+
+def mass_at(tests):
+    """Cumulative mass lost (% of the sample) of each test at the largest εa all reach."""
+    end = min(t.axial[-1] for t in tests)
+    return end, [float(on_grid(t, "mass_lost_pct", np.array([end]), smooth=False)[0])
+                 for t in tests]
+
+
+def finding_d(run):
+    """(d) The larger k loses about k_hi/k_lo (paper: 10×) the mass, under 0.5 % in total."""
+    f = Finding("d", "k = 1e-7 loses about 10× the mass of k = 1e-8, and under 0.5 % in total",
+                f"for the two largest k > 0 (paper: 1e-8 and 1e-7), at every σ3 both ran, the "
+                f"ratio of the mass lost at the largest εa both reach is within "
+                f"±{RATIO_TOLERANCE:.0%} of the ratio of the k; and no test loses "
+                f"{MASS_LIMIT_PCT:g} % or more of the sample mass")
+    worn = sorted((s for s in run.series if s.wear_coefficient > 0 and s.tests),
+                  key=lambda s: s.wear_coefficient)
+    if len(worn) < 2:
+        f.verdict = not_evaluated("fewer than two k > 0 series with data")
+        return f
+    low, high = worn[-2], worn[-1]
+    expected = high.wear_coefficient / low.wear_coefficient
+    ratios = []
+    for pressure, tests in sorted(by_pressure(run).items()):
+        pair = [t for t in tests if t.series in (low.name, high.name)]
+        if len(pair) == 2:
+            end, (lost_low, lost_high) = mass_at(pair)
+            ratio = lost_high / lost_low if lost_low > 0 else float("inf")
+            ratios.append(ratio)
+            f.numbers.append(
+                f"σ3 = {pressure / 1e3:g} kPa at εa = {pct(end)}: k = "
+                f"{k_text(high.wear_coefficient)} lost {lost_high:.4f} %, k = "
+                f"{k_text(low.wear_coefficient)} lost {lost_low:.4f} %, ratio {ratio:.1f} "
+                f"(k ratio {expected:.1f})")
+    if not ratios:
+        f.verdict = not_evaluated(f"no σ3 run with both {low.name} and {high.name}")
+        return f
+    final = [(float(t.column("mass_lost_pct")[-1]), t) for t in run.all_tests()]
+    total, worst = max(final, key=lambda item: item[0])
+    f.numbers.append(f"largest total mass lost: {total:.4f} % ({worst.series}/{worst.name}, "
+                     f"εa = {pct(worst.axial[-1])})")
+    within = all(abs(r / expected - 1) <= RATIO_TOLERANCE for r in ratios)
+    f.verdict = REPRODUCED if within and total < MASS_LIMIT_PCT else NOT_REPRODUCED
+    return f
+
+
+def finding_e(run):
+    """(e) The stress ratio at minimum volume is about the same for all σ3."""
+    f = Finding("e", "the stress ratio at minimum volume is about the same for all σ3 "
+                     "(paper: about 1.2 at εa = 3.5–4 %)",
+                f"in every series with two or more tests whose volume turns (the smoothed εv "
+                f"maximum lies before the last 9 rows), q/p at minimum volume (both ±4-point "
+                f"moving averages) lies within ±{SAME_TOLERANCE:.0%} of the series mean; the "
+                f"paper's 1.2 and 3.5–4 % are compared, not judged")
+    evaluated = []
+    every = []  # (q/p, εa) at the minimum volume of every test whose volume turns
+    for s in run.series:
+        points = [(t, min_volume_index(t)) for t in s.tests]
+        turned = [(t, i) for t, i in points if i is not None]
+        for t, i in points:
+            if i is None:
+                f.numbers.append(f"{s.name} {kpa(t)}: no minimum volume before εa = "
+                                 f"{pct(t.axial[-1])} (still contracting)")
+        if len(turned) < 2:
+            continue
+        ratios = np.array([t.smoothed("stress_ratio")[i] for t, i in turned])
+        every += [(r, t.axial[i]) for (t, i), r in zip(turned, ratios)]
+        mean = float(ratios.mean())
+        spread = float(np.abs(ratios - mean).max() / mean)
+        evaluated.append(spread <= SAME_TOLERANCE)
+        f.numbers.append(f"{s.name}: " + ", ".join(
+            f"{kpa(t)} q/p {r:.3f} at εa = {pct(t.axial[i])}" for (t, i), r in
+            zip(turned, ratios)) + f"; mean {mean:.3f}, largest deviation {spread:.1%}")
+    if every:
+        ratios, strains = zip(*every)
+        f.numbers.append(f"paper: q/p about 1.2 at εa = 3.5–4 %; this run: q/p {min(ratios):.3f}"
+                         f"–{max(ratios):.3f} at εa = {pct(min(strains))}–{pct(max(strains))}")
+    if not evaluated:
+        f.verdict = not_evaluated("no series with two tests whose volume turns")
+    else:
+        f.verdict = REPRODUCED if all(evaluated) else NOT_REPRODUCED
+    return f
+
+
+def evaluate(run):
+    """Every finding (a)–(e), in order."""
+    return [finding(run) for finding in (finding_a, finding_b, finding_c, finding_d, finding_e)]

@@ -1,0 +1,214 @@
+"""Reading a run folder written by `abrade run` (run.json and one series.csv per shear test),
+with the checks that turn bad input into one clear message, and the curve helpers the
+figures and the findings share (moving average, common strain grid, per-test measures).
+
+The run folder contract is in docs/plots-and-report.md.
+"""
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+# The columns this tool reads, by name (series.csv may carry more, in any order).
+REQUIRED_COLUMNS = ("axial_strain", "volumetric_strain", "stress_ratio", "sin_phi_mob",
+                    "mass_lost_pct")
+
+# The paper's moving average: ± 4 neighbouring data points (a centred window of 9).
+HALF_WINDOW = 4
+
+# The spacing of the common strain grid on which tests are compared (the rows' spacing).
+GRID_STEP = 0.0005
+
+
+class InputError(Exception):
+    """Bad input: the message names the file and, for a CSV, the line and column."""
+
+
+@dataclass
+class ShearTest:
+    """One shear test of the run with its series.csv columns (SI, strains as fractions)."""
+
+    series: str
+    wear_coefficient: float
+    name: str
+    confining_pressure: float
+    csv: Path
+    columns: dict = field(default_factory=dict)
+
+    def column(self, name):
+        """The raw column `name` as an array."""
+        return self.columns[name]
+
+    def smoothed(self, name):
+        """The column `name` after the paper's ±4-point moving average."""
+        return moving_average(self.columns[name])
+
+    @property
+    def axial(self):
+        """Axial strain εa (fraction), one value per row."""
+        return self.columns["axial_strain"]
+
+    def label(self):
+        """The legend entry of the test: its confining pressure."""
+        return f"σ3 = {self.confining_pressure / 1e3:g} kPa"
+
+
+@dataclass
+class Series:
+    """One wear coefficient of the run: its name, k (m²/N) and the tests that have data."""
+
+    name: str
+    wear_coefficient: float
+    tests: list
+
+
+@dataclass
+class Run:
+    """A run folder: the experiment name, the series and the tests skipped for lack of data."""
+
+    folder: Path
+    experiment: str
+    series: list
+    skipped: list  # (series name, test name, reason)
+
+    def all_tests(self):
+        """Every test that has data, series by series."""
+        return [t for s in self.series for t in s.tests]
+
+
+def moving_average(values, half_width=HALF_WINDOW):
+    """Centred moving average over ±half_width points. Near the ends the window is cut to
+    the points that exist (the first value is the mean of the first half_width + 1 points),
+    so the curve keeps its length and is shifted by at most half_width / 2 points there."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    sums = np.concatenate(([0.0], np.cumsum(values)))
+    index = np.arange(n)
+    low = np.maximum(index - half_width, 0)
+    high = np.minimum(index + half_width + 1, n)
+    return (sums[high] - sums[low]) / (high - low)
+
+
+def common_grid(tests):
+    """The axial strains, GRID_STEP apart, that every one of `tests` covers (may be empty)."""
+    start = max(t.axial[0] for t in tests)
+    end = min(t.axial[-1] for t in tests)
+    if end < start:
+        return np.array([])
+    count = int(math.floor((end - start) / GRID_STEP + 1e-9)) + 1
+    return start + GRID_STEP * np.arange(count)
+
+
+def on_grid(test, name, grid, smooth=True):
+    """Column `name` of `test` (smoothed unless smooth is False) interpolated on `grid`."""
+    values = test.smoothed(name) if smooth else test.column(name)
+    return np.interp(grid, test.axial, values)
+
+
+def min_volume_index(test):
+    """Row of the minimum volume (largest smoothed εv, contraction positive), or None when it
+    falls within the last window of the test (the volume is still falling: no turning point)."""
+    volumetric = test.smoothed("volumetric_strain")
+    index = int(np.argmax(volumetric))
+    return index if index < len(volumetric) - (2 * HALF_WINDOW + 1) else None
+
+
+def _reason(error):
+    """The OS's words for a failed read (without the path Python repeats), or the decoder's."""
+    return getattr(error, "strerror", None) or str(error)
+
+
+def _expect(condition, where, what):
+    if not condition:
+        raise InputError(f"{where}: expected {what}")
+
+
+def _member(obj, key, kind, where, what):
+    _expect(isinstance(obj, dict) and isinstance(obj.get(key), kind)
+            and not isinstance(obj.get(key), bool), where, f"key '{key}' ({what})")
+    return obj[key]
+
+
+def read_series_csv(path):
+    """The REQUIRED_COLUMNS of one series.csv as arrays; None when it has no data rows yet.
+    Raises InputError naming the file, line and column of the first defect."""
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: cannot read: {_reason(e)}") from e
+    _expect(rows, f"{path}:1", "a header line naming the columns")
+    header = [name.strip() for name in rows[0]]
+    for name in REQUIRED_COLUMNS:
+        _expect(name in header, f"{path}:1", f"a column '{name}' in the header")
+    data = [(number, row) for number, row in enumerate(rows[1:], start=2) if row]
+    if not data:
+        return None
+    position = {name: header.index(name) for name in REQUIRED_COLUMNS}
+    columns = {name: np.empty(len(data)) for name in REQUIRED_COLUMNS}
+    for i, (number, row) in enumerate(data):
+        _expect(len(row) == len(header), f"{path}:{number}",
+                f"{len(header)} comma-separated cells as in the header, got {len(row)}")
+        for name, j in position.items():
+            cell = row[j].strip()
+            try:
+                value = float(cell)
+            except ValueError:
+                value = math.nan
+            _expect(math.isfinite(value), f"{path}:{number}: column '{name}'",
+                    f"a finite number, got '{cell}'")
+            columns[name][i] = value
+    axial = columns["axial_strain"]
+    for i in range(1, len(axial)):
+        _expect(axial[i] >= axial[i - 1], f"{path}:{data[i][0]}: column 'axial_strain'",
+                f"rows in order of increasing axial strain, got {axial[i]:g} after "
+                f"{axial[i - 1]:g}")
+    return columns
+
+
+def _read_test(folder, series, k, entry, where, skipped):
+    name = _member(entry, "name", str, where, "the test name, a string")
+    pressure = _member(entry, "confining_pressure", (int, float), where, "σ3 in Pa, a number")
+    relative = _member(entry, "csv", str, where, "the series.csv path relative to the run")
+    path = folder / relative
+    if not path.is_file():
+        skipped.append((series, name, f"{relative} is missing"))
+        return None
+    columns = read_series_csv(path)
+    if columns is None:
+        skipped.append((series, name, f"{relative} has no data rows"))
+        return None
+    return ShearTest(series, float(k), name, float(pressure), path, columns)
+
+
+def load_run(folder):
+    """Reads RUN_DIR/run.json and the CSVs it names; tests without data are listed as
+    skipped. Raises InputError on a missing or malformed run.json or CSV."""
+    folder = Path(folder)
+    manifest = folder / "run.json"
+    try:
+        text = manifest.read_text()
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"{manifest}: cannot read the run description: {_reason(e)}") from e
+    try:
+        document = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{manifest}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from e
+    series_list = _member(document, "series", list, str(manifest), "the list of series")
+    experiment = document.get("experiment", "")
+    skipped = []
+    series = []
+    for i, entry in enumerate(series_list):
+        where = f"{manifest}: series[{i}]"
+        name = _member(entry, "name", str, where, "the series name, a string")
+        k = _member(entry, "wear_coefficient", (int, float), where, "k in m²/N, a number")
+        test_list = _member(entry, "tests", list, where, "the list of tests")
+        tests = [_read_test(folder, name, k, t, f"{where}.tests[{j}]", skipped)
+                 for j, t in enumerate(test_list)]
+        tests = sorted((t for t in tests if t is not None), key=lambda t: t.confining_pressure)
+        series.append(Series(name, float(k), tests))
+    return Run(folder, str(experiment), series, skipped)
