@@ -68,6 +68,8 @@ add_executable(abrade apps/abrade/main.cpp)
 file(GLOB ABRADE_APP_SOURCES CONFIGURE_DEPENDS apps/abrade/*.cpp)
 target_sources(abrade PRIVATE ${ABRADE_APP_SOURCES})
 target_link_libraries(abrade PRIVATE abrade_lib CLI11::CLI11)
+# `abrade plot` runs tools/abrade_plot.py from here unless ABRADE_TOOLS_DIR is set at run time.
+target_compile_definitions(abrade PRIVATE ABRADE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
 
 if(ABRADE_BUILD_TESTS)
   enable_testing()

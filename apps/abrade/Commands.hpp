@@ -19,6 +19,9 @@ void registerShapeCommand(CLI::App& app);
 /// `abrade sample`: makes the graded sample of a triaxial experiment (SampleCommand.cpp).
 void registerSampleCommand(CLI::App& app);
 
+/// `abrade plot`: the figures and report of a run folder (PlotCommand.cpp).
+void registerPlotCommand(CLI::App& app);
+
 /// Adds every subcommand to the application.
 inline void registerCommands(CLI::App& app) {
     registerRunCommand(app);
@@ -26,6 +29,7 @@ inline void registerCommands(CLI::App& app) {
     registerClumpCommand(app);
     registerShapeCommand(app);
     registerSampleCommand(app);
+    registerPlotCommand(app);
 }
 
 } // namespace abrade::app

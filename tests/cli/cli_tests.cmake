@@ -58,3 +58,11 @@ add_test(NAME cli_triaxial_jobs_and_resume
                  -DINPUT=${ABRADE_CLI_DIR}/good/triaxial-tiny.toml -DOUT=${ABRADE_CLI_OUT}/triaxial
                  -P ${ABRADE_CLI_DIR}/expect_triaxial_resume.cmake)
 set_tests_properties(cli_triaxial_jobs_and_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The figures and report tool on synthetic runs whose verdicts are known (tools/, Python).
+add_test(NAME plot_tool COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_abrade_plot.py)
+
+# `abrade plot`: exit 0 with the outputs on a synthetic run, exit 2 without run.json or tool.
+add_test(NAME cli_plot
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DTOOLS=${CMAKE_SOURCE_DIR}/tools
+                 -DOUT=${ABRADE_CLI_OUT}/plot -P ${ABRADE_CLI_DIR}/expect_plot.cmake)
