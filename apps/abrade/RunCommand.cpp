@@ -25,9 +25,9 @@ struct RunOptions {
     std::string experiment;
     std::string outDir;  ///< overrides output.directory when given
     int threads = 0;     ///< overrides simulation.threads when > 0
-    int jobs = 1;        ///< triaxial: shear tests at once
+    int jobs = 1;        ///< triaxial: jobs (series, tests) at once
     bool resume = false; ///< triaxial: reuse checkpoints in the output folder
-    std::string test;    ///< triaxial: only this test (how --jobs starts its processes)
+    std::string job;     ///< triaxial: only this job (how --jobs starts its processes)
 };
 
 using Clock = std::chrono::steady_clock;
@@ -60,7 +60,7 @@ private:
 void runExperiment(const RunOptions& o) {
     if (isTriaxialExperiment(o.experiment))
         return runTriaxial(
-            TriaxialRunOptions{o.experiment, o.outDir, o.threads, o.jobs, o.resume, o.test});
+            TriaxialRunOptions{o.experiment, o.outDir, o.threads, o.jobs, o.resume, o.job});
     ExperimentConfig config = loadExperiment(o.experiment);
     if (o.threads > 0) config.simulation.threads = o.threads;
     std::unique_ptr<Simulation> sim = buildBoxDrop(config, o.experiment);
@@ -107,11 +107,14 @@ void registerRunCommand(CLI::App& app) {
     cmd->add_option("--out", options->outDir, "output folder (default: output.directory)");
     cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads)")
         ->check(CLI::PositiveNumber);
-    cmd->add_option("--jobs", options->jobs, "triaxial: shear tests run at once (processes)")
+    cmd->add_option("--jobs", options->jobs,
+                    "triaxial: series and shear tests run at once (processes)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--resume", options->resume,
                   "triaxial: continue from the checkpoints and results in the output folder");
-    cmd->add_option("--test", options->test, "triaxial: run only this [[test]] from its stage");
+    cmd->add_option("--job", options->job,
+                    "triaxial: run only this job: SERIES (its isotropic stages) or SERIES/TEST "
+                    "(a [[test]] from its stage's checkpoint)");
     cmd->callback([options] { runExperiment(*options); });
 }
 

@@ -1,14 +1,19 @@
-/// `abrade run TRIAXIAL.toml`: the sample, the isotropic stages (a checkpoint after each),
-/// then the shear tests, each from its stage's checkpoint; with --jobs N, up to N tests run
-/// at once as separate processes of this program (`run FILE --test NAME`).
+/// `abrade run TRIAXIAL.toml`: the sample, then for each wear coefficient a series — its
+/// isotropic stages (a checkpoint after each), then its shear tests, each from its stage's
+/// checkpoint — and at the end the figures and report. With --jobs N, up to N jobs (a
+/// series' stages, or one test) run at once as separate processes of this program
+/// (`run FILE --job SERIES[/TEST]`); a test starts once its series' stages are done.
 
 #include "TriaxialRun.hpp"
+
+#include "PlotCommand.hpp"
 
 #include "abrade/config/TriaxialExperimentLoader.hpp"
 #include "abrade/core/Error.hpp"
 #include "abrade/lab/TriaxialSequence.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -27,75 +32,152 @@ void toStderr(const std::string& line) {
     fmt::print(stderr, "{}\n", line);
 }
 
-/// Starts `program run FILE --out OUT --threads T --test NAME`; returns its pid.
-pid_t startTest(const TriaxialRunOptions& o, const std::filesystem::path& out, int threads,
-                const std::string& test) {
+/// A unit of work of the run: the stages of a series (test < 0) or one test of it.
+struct Job {
+    std::size_t series;
+    int test;
+    std::string id; ///< "SERIES" or "SERIES/TEST", as --job takes it
+};
+
+/// Starts `program run FILE --out OUT --threads T --job ID`; returns its pid.
+pid_t startJob(const TriaxialRunOptions& o, const std::filesystem::path& out, int threads,
+               const std::string& id) {
     const std::string program = std::filesystem::read_symlink("/proc/self/exe").string();
-    std::vector<std::string> args{
-        program,  "run", o.experiment, "--out", out.string(), "--threads", std::to_string(threads),
-        "--test", test};
+    std::vector<std::string> args{program, "run",       o.experiment,           "--out",
+                                  out.string(), "--threads", std::to_string(threads), "--job",
+                                  id};
+    if (o.resume) args.push_back("--resume");
     std::vector<char*> argv;
     for (std::string& a : args)
         argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
     if (posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-        throw NumericalError(fmt::format("cannot start the process of test '{}'", test));
+        throw NumericalError(fmt::format("cannot start the process of job '{}'", id));
     return pid;
 }
+
+class TriaxialRunner {
+public:
+    TriaxialRunner(const TriaxialRunOptions& o)
+        : m_options(o), m_config(loadTriaxialExperiment(o.experiment)) {
+        if (o.threads > 0) m_config.run.threads = o.threads;
+        m_out = o.outDir.empty() ? m_config.output.directory : std::filesystem::path(o.outDir);
+        m_servo = ServoSettings{m_config.cell.servoRelaxation, m_config.cell.membraneMaxSpeed,
+                                m_config.cell.platenMaxSpeed};
+        m_series = seriesLayouts(m_config, m_out);
+        for (std::size_t s = 0; s < m_series.size(); ++s) {
+            m_jobs.push_back(Job{s, -1, m_series[s].name});
+            for (std::size_t t = 0; t < m_config.tests.size(); ++t)
+                m_jobs.push_back(
+                    Job{s, int(t), m_series[s].name + "/" + m_config.tests[t].name});
+        }
+    }
+
+    /// Runs one job in this process.
+    void runJob(const std::string& id) {
+        for (const Job& job : m_jobs)
+            if (job.id == id) return run(job);
+        throw InputError(fmt::format(
+            "{}: --job {}: expected SERIES or SERIES/TEST, one of: {}", m_options.experiment, id,
+            fmt::join(jobIds(), ", ")));
+    }
+
+    /// Runs everything: the sample, the jobs (with up to options.jobs processes), the plots.
+    void runAll() {
+        writeRunManifest(m_config, m_out, m_options.experiment);
+        prepareSampleOnDisk(m_config, m_out, m_options.resume, toStderr);
+        std::vector<const Job*> pending;
+        for (const Job& job : m_jobs)
+            if (!(job.test >= 0 && m_options.resume && std::filesystem::exists(seriesFile(job))))
+                pending.push_back(&job);
+        if (m_options.jobs <= 1)
+            for (const Job* job : pending)
+                run(*job);
+        else
+            runInProcesses(pending);
+        if (plotRun(m_out) != 0)
+            throw NumericalError(fmt::format("the figures and report of {} could not be made "
+                                             "(see the message above); rerun `abrade plot {}`",
+                                             m_out.string(), m_out.string()));
+        toStderr(fmt::format("[run] done: report {}, figures {}", (m_out / "report.md").string(),
+                             (m_out / "figures").string()));
+    }
+
+private:
+    std::vector<std::string> jobIds() const {
+        std::vector<std::string> ids;
+        for (const Job& job : m_jobs)
+            ids.push_back(job.id);
+        return ids;
+    }
+
+    std::filesystem::path seriesFile(const Job& job) const {
+        return testSeriesPath(m_series[job.series], m_config.tests[std::size_t(job.test)]);
+    }
+
+    void run(const Job& job) {
+        const SeriesLayout& series = m_series[job.series];
+        if (job.test < 0)
+            runIsotropicStages(m_config, series, m_out, m_options.resume, m_servo, toStderr);
+        else
+            runShearTestFromCheckpoint(m_config, series, std::size_t(job.test), m_servo,
+                                       toStderr);
+    }
+
+    /// Runs the jobs in up to options.jobs child processes; a test waits for its series'
+    /// stages. The cores are shared among the jobs.
+    void runInProcesses(const std::vector<const Job*>& pending) {
+        const int threadsPerJob = std::max(1, runSettings(m_config.run).threads / m_options.jobs);
+        std::vector<bool> stagesDone(m_series.size(), true), started(pending.size(), false);
+        for (const Job* job : pending)
+            if (job->test < 0) stagesDone[job->series] = false;
+        std::vector<std::pair<pid_t, const Job*>> running;
+        std::vector<std::string> failed;
+        std::size_t finished = 0;
+        while (finished < pending.size()) {
+            for (std::size_t i = 0; i < pending.size(); ++i) {
+                if (int(running.size()) >= m_options.jobs) break;
+                const Job& job = *pending[i];
+                if (started[i] || (job.test >= 0 && !stagesDone[job.series])) continue;
+                started[i] = true;
+                running.emplace_back(startJob(m_options, m_out, threadsPerJob, job.id), &job);
+            }
+            if (running.empty()) break; // only tests of failed series are left
+            int status = 0;
+            const pid_t done = waitpid(-1, &status, 0);
+            for (auto it = running.begin(); it != running.end(); ++it) {
+                if (it->first != done) continue;
+                const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+                if (!ok) failed.push_back(it->second->id);
+                if (ok && it->second->test < 0) stagesDone[it->second->series] = true;
+                running.erase(it);
+                ++finished;
+                break;
+            }
+        }
+        if (!failed.empty() || finished < pending.size())
+            throw NumericalError(fmt::format(
+                "{} job(s) failed: {} (see their messages above); {} not started", failed.size(),
+                fmt::join(failed, ", "), pending.size() - finished));
+    }
+
+    TriaxialRunOptions m_options;
+    TriaxialExperimentConfig m_config;
+    std::filesystem::path m_out;
+    ServoSettings m_servo;
+    std::vector<SeriesLayout> m_series;
+    std::vector<Job> m_jobs;
+};
 
 } // namespace
 
 void runTriaxial(const TriaxialRunOptions& o) {
-    TriaxialExperimentConfig config = loadTriaxialExperiment(o.experiment);
-    if (o.threads > 0) config.run.threads = o.threads;
-    const std::filesystem::path out =
-        o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir);
-    const ServoSettings servo{config.cell.servoRelaxation, config.cell.membraneMaxSpeed,
-                              config.cell.platenMaxSpeed};
-
-    if (!o.test.empty()) {
-        for (std::size_t i = 0; i < config.tests.size(); ++i)
-            if (config.tests[i].name == o.test)
-                return runShearTestFromCheckpoint(config, i, out, servo, toStderr);
-        throw InputError(
-            fmt::format("{}: --test {}: expected the name of a [[test]]", o.experiment, o.test));
-    }
-
-    runIsotropicStages(config, out, o.resume, servo, toStderr);
-    std::vector<std::string> pending;
-    for (const ShearTestConfig& test : config.tests)
-        if (!(o.resume && std::filesystem::exists(out / test.name / "series.csv")))
-            pending.push_back(test.name);
-    if (o.jobs <= 1) {
-        for (std::size_t i = 0; i < config.tests.size(); ++i)
-            for (const std::string& name : pending)
-                if (name == config.tests[i].name)
-                    runShearTestFromCheckpoint(config, i, out, servo, toStderr);
-        return;
-    }
-    // The cores are shared among the jobs.
-    const int threadsPerJob = std::max(1, runSettings(config.run).threads / o.jobs);
-    std::vector<std::pair<pid_t, std::string>> running;
-    std::vector<std::string> failed;
-    std::size_t next = 0;
-    while (next < pending.size() || !running.empty()) {
-        while (next < pending.size() && int(running.size()) < o.jobs) {
-            running.emplace_back(startTest(o, out, threadsPerJob, pending[next]), pending[next]);
-            ++next;
-        }
-        int status = 0;
-        const pid_t done = waitpid(-1, &status, 0);
-        for (auto it = running.begin(); it != running.end(); ++it)
-            if (it->first == done) {
-                if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) failed.push_back(it->second);
-                running.erase(it);
-                break;
-            }
-    }
-    if (!failed.empty())
-        throw NumericalError(fmt::format("{} shear test(s) failed: {} (see their messages above)",
-                                         failed.size(), fmt::join(failed, ", ")));
+    TriaxialRunner runner(o);
+    if (!o.job.empty())
+        runner.runJob(o.job);
+    else
+        runner.runAll();
 }
 
 } // namespace abrade::app

@@ -10,12 +10,14 @@ struct TriaxialRunOptions {
     std::string experiment;
     std::string outDir;  ///< overrides output.directory when given
     int threads = 0;     ///< overrides run.threads when > 0
-    int jobs = 1;        ///< shear tests run at once, as separate processes
+    int jobs = 1;        ///< jobs (series stages, shear tests) at once, as separate processes
     bool resume = false; ///< reuse the checkpoints and complete series already in OUT
-    std::string test;    ///< run only this shear test, from its stage's checkpoint
+    /// Run only this job: "SERIES" (the isotropic stages of a series) or "SERIES/TEST".
+    std::string job;
 };
 
-/// Runs the experiment: sample, stages, tests. Throws InputError / NumericalError.
+/// Runs the experiment: sample, then per series its stages and tests, then the figures and
+/// report (`abrade plot`). Throws InputError / NumericalError.
 void runTriaxial(const TriaxialRunOptions& options);
 
 } // namespace abrade::app

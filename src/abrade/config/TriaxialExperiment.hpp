@@ -120,12 +120,32 @@ struct CellConfig {
     Real platenMaxSpeed = 0.02;
 };
 
+/// [wear]: the paper's abrasion (paper §3, physics.md §9; docs/wear.md).
+struct WearConfig {
+    /// Archard coefficients k (m²/N), each >= 0, distinct: the isotropic stages and the tests
+    /// run once per value, from the same sample, as a series of its own (OUT/k<value>/).
+    /// Default: one series without wear.
+    std::vector<Real> coefficients{0.0};
+    /// A sphere recedes once its pending volume reaches this fraction of its ball volume,
+    /// in (0, 1].
+    Real batchFraction = 0.01;
+    /// Steps between two wear passes, >= 1.
+    int interval = 100;
+    /// Whether platen and membrane contacts abrade the particles too.
+    bool abradeWalls = false;
+    /// Accuracy of each recession event's removed volume (fraction), in (0, 0.1].
+    Real volumeTolerance = 0.01;
+};
+
 /// [output] of a triaxial experiment.
 struct TriaxialOutputConfig {
     /// Output folder as written in the file (relative to the working directory).
     std::filesystem::path directory;
     /// Whether VTK frames of particles and walls are written at the end of every stage.
     bool vtk = true;
+    /// During a test, a VTK frame every this much axial strain (fraction), > 0; std::nullopt:
+    /// none (only the end frame, when vtk is on).
+    std::optional<Real> vtkInterval;
 };
 
 /// A whole triaxial experiment file.
@@ -144,6 +164,8 @@ struct TriaxialExperimentConfig {
     std::vector<IsotropicStageConfig> stages;
     /// [[test]]: each starts from the checkpoint of its stage (may be empty).
     std::vector<ShearTestConfig> tests;
+    /// [wear].
+    WearConfig wear;
     /// [output].
     TriaxialOutputConfig output;
 };

@@ -222,11 +222,40 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
 
 /// [output].
 TriaxialOutputConfig parseOutput(const TomlReader& root) {
-    const TomlReader section = root.table("output", {"directory", "vtk"});
+    const TomlReader section =
+        root.table("output", {"directory", "vtk", "vtk_interval"});
     TriaxialOutputConfig output;
     output.directory = section.string("directory");
     output.vtk = section.optionalBoolean("vtk").value_or(true);
+    output.vtkInterval = section.optionalReal("vtk_interval", Interval::positive());
     return output;
+}
+
+/// [wear] (optional: no wear).
+WearConfig parseWear(const TomlReader& root) {
+    WearConfig wear;
+    const auto section = root.optionalTable(
+        "wear", {"coefficients", "batch_fraction", "interval", "abrade_walls", "volume_tolerance"});
+    if (!section) return wear;
+    if (section->has("coefficients")) {
+        wear.coefficients.clear();
+        const toml::array& values = section->array("coefficients");
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            const std::string path = fmt::format("{}[{}]", section->keyPath("coefficients"), i);
+            const Real k = section->realAt(*values.get(i), path, Interval::nonNegative());
+            for (Real earlier : wear.coefficients)
+                if (earlier == k)
+                    section->failAt(*values.get(i), path, "a coefficient not given before");
+            wear.coefficients.push_back(k);
+        }
+    }
+    wear.batchFraction =
+        section->optionalReal("batch_fraction", Interval{0, 1, false, true}).value_or(0.01);
+    wear.interval = int(section->optionalInteger("interval", 1, 1'000'000).value_or(100));
+    wear.abradeWalls = section->optionalBoolean("abrade_walls").value_or(false);
+    wear.volumeTolerance =
+        section->optionalReal("volume_tolerance", Interval{0, 0.1, false, true}).value_or(0.01);
+    return wear;
 }
 
 } // namespace
@@ -241,7 +270,7 @@ TriaxialExperimentConfig parseTriaxialExperiment(std::string_view text,
     const toml::table document = parseToml(text, sourceName);
     const TomlReader root(
         document, "", sourceName,
-        {"run", "material", "particles", "sample", "cell", "stage", "test", "output"});
+        {"run", "material", "particles", "sample", "cell", "stage", "test", "wear", "output"});
     TriaxialExperimentConfig config;
     config.run = parseRun(root);
     config.materials = parseMaterials(root);
@@ -250,6 +279,7 @@ TriaxialExperimentConfig parseTriaxialExperiment(std::string_view text,
     config.cell = parseCell(root, config.materials, config.particles.material);
     config.stages = parseStages(root);
     config.tests = parseTests(root, config.stages);
+    config.wear = parseWear(root);
     config.output = parseOutput(root);
     return config;
 }

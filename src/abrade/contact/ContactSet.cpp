@@ -2,20 +2,26 @@
 
 namespace abrade {
 
-void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys) {
+void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys, const DroppedPair& dropped) {
     // Outputs are carried with the history, so that statistics and the time-step estimate
     // read between a rebuild and the next force pass still see every touching contact.
     std::vector<ShearHistory> carried(sortedKeys.size());
     std::vector<ContactOutput> carriedOutput(sortedKeys.size());
     std::size_t old = 0;
     for (std::size_t i = 0; i < sortedKeys.size(); ++i) {
-        while (old < keys.size() && keys[old] < sortedKeys[i])
+        while (old < keys.size() && keys[old] < sortedKeys[i]) {
+            if (dropped) dropped(keys[old], history[old]);
             ++old;
+        }
         if (old < keys.size() && keys[old] == sortedKeys[i]) {
             carried[i] = history[old];
             carriedOutput[i] = output[old];
+            ++old;
         }
     }
+    if (dropped)
+        for (; old < keys.size(); ++old)
+            dropped(keys[old], history[old]);
     keys = std::move(sortedKeys);
     first.resize(keys.size());
     second.resize(keys.size());

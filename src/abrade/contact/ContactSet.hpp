@@ -6,6 +6,7 @@
 #include "abrade/law/HertzMindlin.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace abrade {
@@ -41,9 +42,14 @@ struct ContactSet {
 
     std::size_t size() const { return keys.size(); }
 
+    /// Called by rebuild() with the key and history of every pair it drops.
+    using DroppedPair = std::function<void(std::uint64_t key, const ShearHistory& history)>;
+
     /// Replaces the pairs by `sortedKeys`, carrying the history and last output of every
-    /// pair that was already present (a sorted merge); new pairs start with neither.
-    void rebuild(std::vector<std::uint64_t>&& sortedKeys);
+    /// pair that was already present (a sorted merge); new pairs start with neither. Each
+    /// pair that is not carried is handed to `dropped` (if set) before it is forgotten, so
+    /// that the frictional work it has not yet given to the wear model is not lost.
+    void rebuild(std::vector<std::uint64_t>&& sortedKeys, const DroppedPair& dropped = {});
 };
 
 } // namespace abrade

@@ -5,7 +5,8 @@
 namespace abrade {
 
 void writeSimulationFrame(Simulation& sim, const std::filesystem::path& particlesFile,
-                          const std::filesystem::path& wallsFile, const WallView& view) {
+                          const std::filesystem::path& wallsFile, const WallView& view,
+                          std::span<const Real> wornVolume) {
     const SphereStore& spheres = sim.spheres();
     std::vector<Vec3> centres(spheres.size()), velocities(spheres.size());
     std::vector<Real> radii(spheres.size());
@@ -14,7 +15,9 @@ void writeSimulationFrame(Simulation& sim, const std::filesystem::path& particle
         radii[s] = spheres.geometry[s].radius;
         velocities[s] = spheres.motion[s].velocity;
     }
-    writeSpheresVtu(particlesFile, SphereFrame{centres, radii, spheres.body, velocities, {}});
+    SphereFrame frame{centres, radii, spheres.body, velocities, {}};
+    if (wornVolume.size() == spheres.size()) frame.extraScalars.emplace_back("worn_volume", wornVolume);
+    writeSpheresVtu(particlesFile, frame);
 
     std::vector<Vec3> vertices;
     std::vector<std::array<std::int32_t, 3>> triangles;

@@ -16,10 +16,12 @@ struct WallView {
     Real extent = 1;
 };
 
-/// Writes the spheres of `sim` to `particlesFile` (radius, body_id, velocity per point) and
+/// Writes the spheres of `sim` to `particlesFile` (radius, body_id, velocity per point, and
+/// worn_volume in m³ when `wornVolume` has one value per sphere: ClumpWear::wornVolume) and
 /// its walls to `wallsFile` (wall_id per triangle: planes first, then mesh walls, in the
 /// order the simulation holds them). Throws InputError if a file cannot be written.
 void writeSimulationFrame(Simulation& sim, const std::filesystem::path& particlesFile,
-                          const std::filesystem::path& wallsFile, const WallView& view);
+                          const std::filesystem::path& wallsFile, const WallView& view,
+                          std::span<const Real> wornVolume = {});
 
 } // namespace abrade

@@ -22,7 +22,7 @@ bool within(Real value, Real target, Real tolerance) {
 
 IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                                       const IsotropicStageConfig& stage, const ServoSettings& servo,
-                                      const ProgressSink& progress) {
+                                      ClumpWear& wear, const ProgressSink& progress) {
     using Clock = std::chrono::steady_clock;
     MembraneServo membrane(cell, servo);
     const Real start = sim.time();
@@ -34,6 +34,7 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
         for (int k = 0; k < kCheckInterval; ++k) {
             membrane.drive(sim, p, topPlatenServoSpeed(sim, cell, p, servo));
             sim.step();
+            wear.afterStep(sim);
         }
         result.membrane = membrane.stress(sim);
         std::tie(result.bottomStress, result.topStress) = platenStresses(sim, cell);

@@ -5,6 +5,7 @@
 #include "abrade/config/TriaxialExperiment.hpp"
 #include "abrade/lab/CellServo.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
+#include "abrade/wear/ClumpWear.hpp"
 
 namespace abrade {
 
@@ -22,13 +23,14 @@ struct IsotropicResult {
 };
 
 /// Compresses the sample in `cell` to `stage.pressure`: every step the membrane servo sets
-/// the vertex velocities and the top platen servo its speed (the bottom platen is fixed).
+/// the vertex velocities and the top platen servo its speed (the bottom platen is fixed), and
+/// `wear` abrades the particles (as in the paper, wear acts during compression too).
 /// Ends when the membrane's mean stress and the top platen's stress are within
 /// `stage.stressTolerance` of the pressure and the mean unbalanced-force ratio is below
 /// `stage.restRatio`; NumericalError naming the stage if that takes longer than
 /// `stage.maxTime`.
 IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                                       const IsotropicStageConfig& stage, const ServoSettings& servo,
-                                      const ProgressSink& progress);
+                                      ClumpWear& wear, const ProgressSink& progress);
 
 } // namespace abrade

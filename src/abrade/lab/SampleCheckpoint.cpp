@@ -14,7 +14,7 @@ constexpr std::string_view kCellSection = "lab.cell";
 } // namespace
 
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell) {
+                          const TriaxialCell& cell, const ClumpWear* wear) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -24,11 +24,13 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
     s.write(cell.around);
     s.write(cell.rows);
     s.write(cell.radius);
+    if (wear) wear->save(writer);
     writer.write(path);
 }
 
-PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads) {
-    const CheckpointReader reader(path);
+namespace {
+
+PreparedSample readSample(const CheckpointReader& reader, int threads) {
     PreparedSample sample;
     sample.sim = std::make_unique<Simulation>(Simulation::restore(reader, threads));
     CheckpointSectionReader s = reader.section(kCellSection);
@@ -52,6 +54,23 @@ PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threa
         s.fail("the cell (platen ids, membrane ring layout, radius) does not fit the saved "
                "simulation");
     return sample;
+}
+
+} // namespace
+
+PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads) {
+    return readSample(CheckpointReader(path), threads);
+}
+
+WornSample loadWornSample(const std::filesystem::path& path, int threads,
+                          const WearSettings& settings) {
+    const CheckpointReader reader(path);
+    WornSample worn{readSample(reader, threads), nullptr};
+    Simulation& sim = *worn.sample.sim;
+    worn.wear = reader.hasSection("lab.wear")
+                    ? std::make_unique<ClumpWear>(ClumpWear::restore(reader, sim, settings))
+                    : std::make_unique<ClumpWear>(sim, settings);
+    return worn;
 }
 
 } // namespace abrade

@@ -3,18 +3,34 @@
 /// the ids and dimensions of the triaxial cell (docs/checkpoint-format.md).
 
 #include "abrade/lab/SamplePreparation.hpp"
+#include "abrade/wear/ClumpWear.hpp"
 
 #include <filesystem>
+#include <memory>
 
 namespace abrade {
 
-/// Writes the simulation and the cell of `sample` to `path` atomically.
+/// Writes the simulation and the cell of `sample` to `path` atomically, with the wear state
+/// when `wear` is given (section "lab.wear").
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell);
+                          const TriaxialCell& cell, const ClumpWear* wear = nullptr);
 
 /// A simulation and its cell read back from `path` (the report is not stored), with
 /// `threads` worker threads. Throws InputError naming the file for a missing, corrupted,
 /// truncated or wrong-version file, or a cell that does not fit its simulation.
 PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads);
+
+/// A sample read back with its wear state.
+struct WornSample {
+    PreparedSample sample;
+    /// Restored from the file's "lab.wear" section, or, for a file without one (a fresh
+    /// sample), wear starting from the sample as it is.
+    std::unique_ptr<ClumpWear> wear;
+};
+
+/// loadSampleCheckpoint, and the wear state with `settings`. Throws InputError naming the
+/// file for a damaged or mismatched wear section.
+WornSample loadWornSample(const std::filesystem::path& path, int threads,
+                          const WearSettings& settings);
 
 } // namespace abrade

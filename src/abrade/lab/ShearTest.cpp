@@ -29,10 +29,12 @@ Real meanDiameter(const Simulation& sim) {
 /// Measures the sample against its state at the start of the test.
 class ShearGauge {
 public:
-    ShearGauge(const Simulation& sim, const TriaxialCell& cell, Real pressure)
+    ShearGauge(const Simulation& sim, const TriaxialCell& cell, Real pressure,
+               const ClumpWear& wear)
         : m_cell(cell), m_pressure(pressure), m_h0(cellHeight(sim, cell)),
           m_v0(enclosedVolume(sim, cell)), m_t0(sim.time()), m_diameter(meanDiameter(sim)),
-          m_density(sim.materials()[sim.sphereMaterials()[0]].density) {}
+          m_density(sim.materials()[sim.sphereMaterials()[0]].density),
+          m_wear(wear), m_lostAtStart(wear.massLostPercent(sim)) {}
 
     Real axialStrain(const Simulation& sim) const {
         return (m_h0 - cellHeight(sim, m_cell)) / m_h0;
@@ -56,12 +58,16 @@ public:
         m.inertialNumber = std::abs(strainRate) * m_diameter * std::sqrt(m_density / m.p);
         m.membraneStress = membrane.stress(sim).mean;
         m.time = sim.time() - m_t0;
+        m.massLostTotalPercent = m_wear.massLostPercent(sim);
+        m.massLostPercent = m.massLostTotalPercent - m_lostAtStart;
         return m;
     }
 
 private:
     TriaxialCell m_cell;
     Real m_pressure, m_h0, m_v0, m_t0, m_diameter, m_density;
+    const ClumpWear& m_wear;
+    Real m_lostAtStart;
 };
 
 } // namespace
@@ -80,7 +86,8 @@ std::vector<std::string> shearColumns() {
             "inertial_number",
             "mass_lost_pct",
             "membrane_stress",
-            "time"};
+            "time",
+            "mass_lost_total_pct"};
 }
 
 std::vector<double> shearRow(const ShearMeasurement& m) {
@@ -97,36 +104,52 @@ std::vector<double> shearRow(const ShearMeasurement& m) {
             m.inertialNumber,
             m.massLostPercent,
             m.membraneStress,
-            m.time};
+            m.time,
+            m.massLostTotalPercent};
 }
 
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
-                  Real pressure, const ServoSettings& servo, const MeasurementSink& measure,
-                  const ProgressSink& progress) {
+                  Real pressure, const ServoSettings& servo, ClumpWear& wear,
+                  const ShearTestOutputs& outputs) {
     using Clock = std::chrono::steady_clock;
     MembraneServo membrane(cell, servo);
-    const ShearGauge gauge(sim, cell, pressure);
-    Real nextOutput = 0;
+    const ShearGauge gauge(sim, cell, pressure, wear);
+    Real nextOutput = 0, nextFrame = 0;
+    int frames = 0;
     Real lastStrain = 0, lastTime = sim.time();
-    auto lastReport = Clock::now();
+    const auto wallStart = Clock::now();
+    auto lastReport = wallStart;
+    const std::int64_t firstStep = sim.stepCount();
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
     auto maybeMeasure = [&](bool force, const char* part) {
         const Real strain = gauge.axialStrain(sim);
+        if (outputs.frame && outputs.frameInterval > 0 && strain >= nextFrame) {
+            outputs.frame(frames++);
+            while (nextFrame <= strain)
+                nextFrame += outputs.frameInterval;
+        }
         if (!force && strain < nextOutput) return;
         const Real dt = sim.time() - lastTime;
         const Real rate = dt > 0 ? (strain - lastStrain) / dt : test.axialStrainRate;
         const ShearMeasurement m = gauge.measure(sim, membrane, rate);
-        measure(m);
+        outputs.measure(m);
         lastStrain = strain, lastTime = sim.time();
         while (nextOutput <= strain)
             nextOutput += test.outputInterval;
-        if (Clock::now() - lastReport > std::chrono::seconds(5)) {
-            lastReport = Clock::now();
-            progress(fmt::format("[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, "
-                                 "I {:.2g}",
-                                 test.name, part, 100 * m.axialStrain, m.stressRatio,
-                                 100 * m.volumetricStrain, m.inertialNumber));
+        const auto now = Clock::now();
+        if (now - lastReport > std::chrono::seconds(5)) {
+            lastReport = now;
+            const Real wall = std::chrono::duration<Real>(now - wallStart).count();
+            const Real stepsPerSecond = Real(sim.stepCount() - firstStep) / wall;
+            // Time left from the strain reached so far (the strain-controlled part is most
+            // of a test and runs at a constant rate).
+            const Real left = strain > 0 ? wall * (test.finalAxialStrain - strain) / strain : 0;
+            outputs.progress(fmt::format(
+                "[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, I {:.2g}, "
+                "mass lost {:.4f}%, {:.0f} steps/s, about {:.0f} min left",
+                test.name, part, 100 * m.axialStrain, m.stressRatio, 100 * m.volumetricStrain,
+                m.inertialNumber, m.massLostPercent, stepsPerSecond, left / 60));
         }
     };
     maybeMeasure(true, "start");
@@ -138,6 +161,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
             const Real target = pressure + test.deviatorRate * (sim.time() - start);
             membrane.drive(sim, pressure, topPlatenServoSpeed(sim, cell, target, servo));
             sim.step();
+            wear.afterStep(sim);
             maybeMeasure(false, "stress-controlled");
             const auto [bottom, top] = platenStresses(sim, cell);
             const Real sigma1 = 0.5 * (bottom + top);
@@ -156,8 +180,10 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     while (gauge.axialStrain(sim) < test.finalAxialStrain) {
         membrane.drive(sim, pressure, speed);
         sim.step();
+        wear.afterStep(sim);
         maybeMeasure(false, "strain-controlled");
     }
+    wear.flush(sim);
     maybeMeasure(true, "end");
     setCellMotion(sim, cell, 0, {});
 }

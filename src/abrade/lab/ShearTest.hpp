@@ -7,6 +7,7 @@
 #include "abrade/config/TriaxialExperiment.hpp"
 #include "abrade/lab/CellServo.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
+#include "abrade/wear/ClumpWear.hpp"
 
 #include <functional>
 #include <string>
@@ -27,9 +28,13 @@ struct ShearMeasurement {
     Real coordination = 0;     ///< coordinationNumber()
     Real kineticEnergy = 0;    ///< J
     Real inertialNumber = 0;   ///< ε̇ d √(ρ/p)
-    Real massLostPercent = 0;  ///< % of the initial particle mass (0 without abrasion)
-    Real membraneStress = 0;   ///< the membrane's measured mean stress, Pa
-    Real time = 0;             ///< simulated time since the test began, s
+    /// Mass worn away since the test began, % of the sample's initial mass (0 without
+    /// abrasion; volume still pending below the batch threshold is not counted).
+    Real massLostPercent = 0;
+    Real membraneStress = 0; ///< the membrane's measured mean stress, Pa
+    Real time = 0;           ///< simulated time since the test began, s
+    /// Mass worn away since the sample was made (isotropic stages included), %.
+    Real massLostTotalPercent = 0;
 };
 
 /// The columns of a test's series.csv, in ShearMeasurement's order.
@@ -39,13 +44,28 @@ std::vector<double> shearRow(const ShearMeasurement& m);
 
 /// Receives each measurement as it is made.
 using MeasurementSink = std::function<void(const ShearMeasurement&)>;
+/// Asked to write VTK frame number `index` (0, 1, ...) of the running test.
+using FrameSink = std::function<void(int index)>;
 
-/// Runs `test` on the sample in `cell` at confining pressure `pressure` (Pa): a measurement
-/// at the start and then every test.outputInterval of axial strain, and one at the end.
+/// Where the results of a shear test go.
+struct ShearTestOutputs {
+    /// Every measurement row.
+    MeasurementSink measure;
+    /// Progress lines for the user (about every 5 s of wall time).
+    ProgressSink progress;
+    /// Called every frameInterval of axial strain from the start (when both are set).
+    FrameSink frame;
+    /// Axial strain between two frames (fraction); 0: no frames.
+    Real frameInterval = 0;
+};
+
+/// Runs `test` on the sample in `cell` at confining pressure `pressure` (Pa), `wear`
+/// abrading the particles: a measurement at the start and then every test.outputInterval of
+/// axial strain, and one at the end (after the wear still pending has been realised).
 /// NumericalError if the stress-controlled part does not reach its ratio within 10 s of
 /// simulated time.
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
-                  Real pressure, const ServoSettings& servo, const MeasurementSink& measure,
-                  const ProgressSink& progress);
+                  Real pressure, const ServoSettings& servo, ClumpWear& wear,
+                  const ShearTestOutputs& outputs);
 
 } // namespace abrade

@@ -6,6 +6,7 @@
 #include "abrade/lab/IsotropicCompression.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/ShearTest.hpp"
+#include "abrade/lab/WearSetup.hpp"
 
 #include <fmt/format.h>
 
@@ -17,74 +18,177 @@ int threadsOf(const RunConfig& run) {
     return runSettings(run).threads;
 }
 
-void writeFrame(Simulation& sim, const TriaxialCell& cell, const std::filesystem::path& folder) {
+/// Writes particles.vtu and walls.vtu of a frame into `folder` (with `prefix` before the
+/// names when given).
+void writeFrame(Simulation& sim, const TriaxialCell& cell, const std::filesystem::path& folder,
+                const std::string& prefix = {}, std::span<const Real> wornVolume = {}) {
     std::filesystem::create_directories(folder);
-    writeSimulationFrame(sim, folder / "particles.vtu", folder / "walls.vtu",
-                         WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius});
+    writeSimulationFrame(sim, folder / (prefix + "particles.vtu"), folder / (prefix + "walls.vtu"),
+                         WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius},
+                         wornVolume);
+}
+
+/// SERIES/<test>/particles.csv: initial and current volume and the recession events of
+/// every particle (the wear map of docs/wear.md).
+void writeParticleWear(const Simulation& sim, const ClumpWear& wear,
+                       const std::filesystem::path& path) {
+    CsvSeries file(path, {"body", "initial_volume", "volume", "volume_lost_pct", "events"});
+    const BodyStore& b = sim.bodies();
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        const Real density =
+            sim.materials()[std::size_t(sim.sphereMaterials()[std::size_t(b.firstSphere[i])])]
+                .density;
+        const Real initial = wear.initialMass(BodyId(i)) / density, now = b.mass[i] / density;
+        file.addRow(std::vector<double>{double(i), initial, now, 100 * (initial - now) / initial,
+                                        double(wear.events(BodyId(i)))});
+    }
+    file.finish();
+}
+
+std::string jsonString(const std::string& text) {
+    std::string quoted = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') quoted += '\\';
+        if (static_cast<unsigned char>(c) < 0x20)
+            quoted += fmt::format("\\u{:04x}", int(c));
+        else
+            quoted += c;
+    }
+    return quoted + '"';
 }
 
 } // namespace
+
+std::vector<SeriesLayout> seriesLayouts(const TriaxialExperimentConfig& config,
+                                        const std::filesystem::path& out) {
+    std::vector<SeriesLayout> layouts;
+    const bool single = config.wear.coefficients.size() == 1;
+    for (Real k : config.wear.coefficients) {
+        const std::string name = fmt::format("k{:g}", k);
+        layouts.push_back(SeriesLayout{name, k, single ? out : out / name});
+    }
+    return layouts;
+}
 
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out) {
     return out / "sample" / "sample.ckpt";
 }
 
-std::filesystem::path stageCheckpointPath(const std::filesystem::path& out,
+std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
                                           const IsotropicStageConfig& stage) {
-    return out / (stage.name + ".ckpt");
+    return series.folder / (stage.name + ".ckpt");
 }
 
-void runIsotropicStages(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
-                        bool resume, const ServoSettings& servo, const ProgressSink& progress) {
-    const int threads = threadsOf(config.run);
-    PreparedSample sample;
+std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTestConfig& test) {
+    return series.folder / test.name / "series.csv";
+}
+
+void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
+                         bool resume, const ProgressSink& progress) {
     const std::filesystem::path sampleFile = sampleCheckpointPath(out);
     if (resume && std::filesystem::exists(sampleFile)) {
-        sample = loadSampleCheckpoint(sampleFile, threads);
         progress(fmt::format("[sample] resumed from {}", sampleFile.string()));
-    } else {
-        sample = prepareSample(config, progress);
-        std::filesystem::create_directories(sampleFile.parent_path());
-        saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
-        writeGradingCsv(out / "sample" / "grading.csv", sample.report.grading);
-        writeFileAtomically(out / "sample" / "sample.md",
-                            formatSampleReport(sample.report, config.particles.grading.name));
-        if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / "sample");
+        return;
     }
-    for (const IsotropicStageConfig& stage : config.stages) {
-        const std::filesystem::path file = stageCheckpointPath(out, stage);
-        if (resume && std::filesystem::exists(file)) {
-            sample = loadSampleCheckpoint(file, threads);
-            progress(fmt::format("[{}] resumed from {}", stage.name, file.string()));
-            continue;
+    PreparedSample sample = prepareSample(config, progress);
+    std::filesystem::create_directories(sampleFile.parent_path());
+    saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
+    writeGradingCsv(out / "sample" / "grading.csv", sample.report.grading);
+    writeFileAtomically(out / "sample" / "sample.md",
+                        formatSampleReport(sample.report, config.particles.grading.name));
+    if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / "sample");
+}
+
+void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
+                        const std::filesystem::path& out, bool resume, const ServoSettings& servo,
+                        const ProgressSink& progress) {
+    const int threads = threadsOf(config.run);
+    const WearSettings wearConfig = wearSettings(config.wear, series.coefficient);
+    std::filesystem::create_directories(series.folder);
+    // The last stage already on disk, when resuming: the stages before it are not needed.
+    std::size_t first = 0;
+    std::filesystem::path from = sampleCheckpointPath(out);
+    for (std::size_t i = config.stages.size(); resume && i-- > 0;) {
+        const std::filesystem::path file = stageCheckpointPath(series, config.stages[i]);
+        if (std::filesystem::exists(file)) {
+            first = i + 1, from = file;
+            progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
+                                 file.string()));
+            break;
         }
-        const IsotropicResult r =
-            compressIsotropically(*sample.sim, sample.cell, stage, servo, progress);
-        saveSampleCheckpoint(file, *sample.sim, sample.cell);
-        progress(fmt::format("[{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
-                             "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa",
-                             stage.name, r.time, r.steps, r.membrane.mean, r.membrane.least,
-                             r.membrane.largest, r.membrane.deviation, r.bottomStress,
-                             r.topStress));
-        if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / stage.name);
+    }
+    if (first == config.stages.size()) return;
+    WornSample state = loadWornSample(from, threads, wearConfig);
+    for (std::size_t i = first; i < config.stages.size(); ++i) {
+        const IsotropicStageConfig& stage = config.stages[i];
+        Simulation& sim = *state.sample.sim;
+        const IsotropicResult r = compressIsotropically(sim, state.sample.cell, stage, servo,
+                                                        *state.wear, progress);
+        saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
+                             state.wear.get());
+        progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
+                             "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa, mass "
+                             "lost {:.4g}%",
+                             series.name, stage.name, r.time, r.steps, r.membrane.mean,
+                             r.membrane.least, r.membrane.largest, r.membrane.deviation,
+                             r.bottomStress, r.topStress, state.wear->massLostPercent(sim)));
+        if (config.output.vtk)
+            writeFrame(sim, state.sample.cell, series.folder / stage.name, {},
+                       state.wear->wornVolume());
     }
 }
 
-void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, std::size_t index,
-                                const std::filesystem::path& out, const ServoSettings& servo,
+void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const SeriesLayout& series,
+                                std::size_t index, const ServoSettings& servo,
                                 const ProgressSink& progress) {
     const ShearTestConfig& test = config.tests.at(index);
     const IsotropicStageConfig& stage = config.stages.at(test.fromStage);
-    PreparedSample sample =
-        loadSampleCheckpoint(stageCheckpointPath(out, stage), threadsOf(config.run));
-    const std::filesystem::path folder = out / test.name;
+    WornSample state = loadWornSample(stageCheckpointPath(series, stage), threadsOf(config.run),
+                                      wearSettings(config.wear, series.coefficient));
+    Simulation& sim = *state.sample.sim;
+    const TriaxialCell& cell = state.sample.cell;
+    const std::filesystem::path folder = series.folder / test.name;
     std::filesystem::create_directories(folder);
-    CsvSeries series(folder / "series.csv", shearColumns());
-    runShearTest(
-        *sample.sim, sample.cell, test, stage.pressure, servo,
-        [&](const ShearMeasurement& m) { series.addRow(shearRow(m)); }, progress);
-    series.finish();
-    if (config.output.vtk) writeFrame(*sample.sim, sample.cell, folder);
+    CsvSeries csv(testSeriesPath(series, test), shearColumns());
+    ShearTestOutputs outputs;
+    outputs.measure = [&](const ShearMeasurement& m) { csv.addRow(shearRow(m)); };
+    outputs.progress = [&](const std::string& line) {
+        progress(fmt::format("[{}] {}", series.name, line));
+    };
+    if (config.output.vtkInterval) {
+        outputs.frameInterval = *config.output.vtkInterval;
+        outputs.frame = [&](int frame) {
+            writeFrame(sim, cell, folder / "frames", fmt::format("{:04d}-", frame),
+                       state.wear->wornVolume());
+        };
+    }
+    runShearTest(sim, cell, test, stage.pressure, servo, *state.wear, outputs);
+    if (state.wear->active()) writeParticleWear(sim, *state.wear, folder / "particles.csv");
+    if (config.output.vtk) writeFrame(sim, cell, folder, {}, state.wear->wornVolume());
+    // Last: a complete series.csv marks the test done (resume skips it).
+    csv.finish();
+}
+
+void writeRunManifest(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
+                      const std::string& experiment) {
+    std::string json = fmt::format("{{\"experiment\": {},\n \"series\": [", jsonString(experiment));
+    const std::vector<SeriesLayout> layouts = seriesLayouts(config, out);
+    for (std::size_t s = 0; s < layouts.size(); ++s) {
+        json += fmt::format("{}\n  {{\"name\": {}, \"wear_coefficient\": {},\n   \"tests\": [",
+                            s ? "," : "", jsonString(layouts[s].name), layouts[s].coefficient);
+        for (std::size_t t = 0; t < config.tests.size(); ++t) {
+            const ShearTestConfig& test = config.tests[t];
+            const std::string csv =
+                std::filesystem::relative(testSeriesPath(layouts[s], test), out).generic_string();
+            json += fmt::format("{}\n    {{\"name\": {}, \"confining_pressure\": {}, \"csv\": {}}}",
+                                t ? "," : "", jsonString(test.name),
+                                config.stages[test.fromStage].pressure, jsonString(csv));
+        }
+        json += "]}";
+    }
+    json += "]}\n";
+    std::filesystem::create_directories(out);
+    writeFileAtomically(out / "run.json", json);
 }
 
 } // namespace abrade

@@ -1,33 +1,66 @@
 #pragma once
-/// The paper's sequence on disk: one sample, compressed through the isotropic stages in order
-/// with a checkpoint after each, and shear tests that each start from a stage's checkpoint
-/// (so they can run as separate processes). Layout of OUT in docs/triaxial-cell.md.
+/// The paper's sequence on disk: one sample; for each Archard coefficient of the experiment a
+/// series that compresses that sample through the isotropic stages in order, with a
+/// checkpoint after each, and shear tests that each start from a stage's checkpoint (so they
+/// can run as separate processes). Layout of OUT in docs/triaxial-cell.md.
 
 #include "abrade/config/TriaxialExperiment.hpp"
 #include "abrade/lab/CellServo.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace abrade {
 
+/// One series: the stages and tests of the experiment run with one wear coefficient.
+struct SeriesLayout {
+    /// "k0", "k1e-08", ...: the coefficient in the shortest form.
+    std::string name;
+    /// Archard coefficient k, m²/N.
+    Real coefficient = 0;
+    /// Where its checkpoints and test folders go: OUT itself when the experiment has one
+    /// series, else OUT/<name>.
+    std::filesystem::path folder;
+};
+
+/// The series of `config` (one per wear coefficient, in file order) under `out`.
+std::vector<SeriesLayout> seriesLayouts(const TriaxialExperimentConfig& config,
+                                        const std::filesystem::path& out);
 /// OUT/sample/sample.ckpt.
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out);
-/// OUT/<stage>.ckpt.
-std::filesystem::path stageCheckpointPath(const std::filesystem::path& out,
+/// SERIES/<stage>.ckpt.
+std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
                                           const IsotropicStageConfig& stage);
+/// SERIES/<test>/series.csv: the complete series of a test.
+std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTestConfig& test);
 
-/// Makes the sample and runs the isotropic stages in order, writing each checkpoint. With
-/// `resume`, a checkpoint already on disk is loaded instead of being made again (the run is
-/// deterministic, so the result is the same bit for bit).
-void runIsotropicStages(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
-                        bool resume, const ServoSettings& servo, const ProgressSink& progress);
+/// Makes the sample (OUT/sample/: checkpoint, report, grading, VTK). With `resume`, a
+/// sample checkpoint already on disk is kept instead.
+void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
+                         bool resume, const ProgressSink& progress);
 
-/// Runs shear test `index` of `config` from its stage's checkpoint, writing
-/// OUT/<test>/series.csv (as series.csv.partial until complete) and, if output.vtk, a VTK
-/// frame of the end state.
-void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, std::size_t index,
-                                const std::filesystem::path& out, const ServoSettings& servo,
+/// Runs the isotropic stages of series `series` in order from the sample checkpoint, with
+/// that series' wear, writing each stage's checkpoint. With `resume`, a checkpoint already
+/// on disk is loaded instead of being made again (the run is deterministic, so the result
+/// is the same bit for bit).
+void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
+                        const std::filesystem::path& out, bool resume, const ServoSettings& servo,
+                        const ProgressSink& progress);
+
+/// Runs shear test `index` of `config` in `series` from its stage's checkpoint, writing
+/// SERIES/<test>/series.csv (as series.csv.partial until complete), a VTK frame of the end
+/// state if output.vtk, frames during the test every output.vtkInterval, and
+/// SERIES/<test>/particles.csv (per-particle wear: docs/wear.md).
+void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const SeriesLayout& series,
+                                std::size_t index, const ServoSettings& servo,
                                 const ProgressSink& progress);
+
+/// Writes OUT/run.json (atomically): the experiment file and, per series, its coefficient and
+/// tests with their confining pressures and series.csv paths relative to OUT — what
+/// `abrade plot` reads (docs/plots-and-report.md).
+void writeRunManifest(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
+                      const std::string& experiment);
 
 } // namespace abrade

@@ -14,7 +14,9 @@ namespace abrade {
 struct ShearHistory {
     Vec3 shearForce = Vec3::Zero(); ///< tangential force on body B, world frame, N
     Real slidingDistance = 0;       ///< accumulated sliding displacement ΣS, m
-    Real frictionalWork = 0;        ///< accumulated frictional work Σ F_s S, J (paper Eq. 2)
+    /// Frictional work Σ F_s S since the wear model last consumed it, J (paper Eq. 2;
+    /// Simulation::consumeFrictionalWork)
+    Real frictionalWork = 0;
 };
 static_assert(sizeof(ShearHistory) == 5 * sizeof(Real), "history is read as 5 plain numbers");
 

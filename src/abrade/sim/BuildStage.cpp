@@ -20,7 +20,8 @@ void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
     for (SphereId s = first; s < first + count; ++s) {
         const SphereGeometry& g = spheres.geometry[s];
         const Real r = g.radius + reach;
-        if ((g.position - c).squaredNorm() < r * r) out.push_back(s);
+        // A member of radius 0 (merged into its parent by wear) takes part in no contact.
+        if (g.radius > 0 && (g.position - c).squaredNorm() < r * r) out.push_back(s);
     }
 }
 
@@ -103,7 +104,13 @@ void Simulation::buildContacts() {
     for (const auto& f : found)
         keys.insert(keys.end(), f.begin(), f.end());
     std::sort(keys.begin(), keys.end());
-    m_sphereContacts.rebuild(std::move(keys));
+    // The frictional work a dropped pair has not yet given to the wear model is kept.
+    m_droppedWork.resize(m_spheres.size(), 0);
+    m_sphereContacts.rebuild(std::move(keys), [&](std::uint64_t key, const ShearHistory& h) {
+        if (h.frictionalWork == 0) return;
+        m_droppedWork[std::size_t(keyFirst(key))] += 0.5 * h.frictionalWork;
+        m_droppedWork[std::size_t(keySecond(key))] += 0.5 * h.frictionalWork;
+    });
 
     // Sphere–plane candidates, generated sphere-major so they come out sorted.
     std::vector<std::uint64_t> wallKeys;
@@ -115,7 +122,7 @@ void Simulation::buildContacts() {
             const SphereId first = m_bodies.firstSphere[i];
             for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
                 const SphereGeometry& g = m_spheres.geometry[s];
-                if (w.normal.dot(g.position - w.point) < g.radius + skin)
+                if (g.radius > 0 && w.normal.dot(g.position - w.point) < g.radius + skin)
                     wallKeys.push_back(pairKey(s, std::int32_t(p)));
             }
         }

@@ -70,6 +70,7 @@ void Simulation::buildMeshContacts() {
             const SphereId first = m_bodies.firstSphere[i];
             for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
                 const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+                if (g.radius == 0) continue; // merged into its parent by wear
                 const Real reach = g.radius + skin;
                 for (const std::int32_t t : triangles) {
                     const Real bound = reach + grid.boundRadius(t);

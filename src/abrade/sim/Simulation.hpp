@@ -11,6 +11,7 @@
 #include "abrade/law/Material.hpp"
 #include "abrade/shape/Sphere.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
+#include "abrade/shape/UnionMassProperties.hpp"
 #include "abrade/sim/SimulationSettings.hpp"
 #include "abrade/state/BodyStore.hpp"
 #include "abrade/state/SphereStore.hpp"
@@ -79,6 +80,25 @@ public:
     /// vertex); each step moves vertex v by velocities[v]·Δt. Kept until set again.
     void setMeshVertexVelocities(MeshId mesh, std::span<const Vec3> velocities);
 
+    /// Adds to perSphere[s] (one entry per sphere) the frictional work W = Σ μ F_n S done at
+    /// the sphere–sphere contacts of sphere s since the last call, J: half of each contact's
+    /// work goes to each of its two spheres (paper Eq. 2, the wear model's share rule). The
+    /// work of contacts dropped from the list since then is included; the counters restart
+    /// at zero. Contacts with walls are not counted. Throws std::invalid_argument if perSphere
+    /// has the wrong size.
+    void consumeFrictionalWork(std::span<Real> perSphere);
+    /// Gives a clump new member spheres and mass properties after wear (wear/ClumpWear):
+    /// `members` are the body's spheres in order, in its current body frame (a radius of 0
+    /// takes the sphere out of every contact: a member merged into its parent), and `props`
+    /// their union's mass properties in that frame. The body frame moves to the new centroid
+    /// and principal axes; the other members keep their world positions, the body keeps the
+    /// velocity of its material points and its angular velocity (the worn dust takes its own
+    /// momentum away), and its angular momentum follows from the new inertia. The contact
+    /// list is rebuilt before the next step; contact histories are kept. Throws
+    /// std::invalid_argument for a bad id, a wrong member count, a negative or non-finite
+    /// radius, no member left, or a non-positive mass or inertia.
+    void reshapeBody(BodyId body, std::span<const Sphere> members, const MassProperties& props);
+
     /// Advances the state by one time step.
     void step();
     /// Advances by n steps.
@@ -113,6 +133,9 @@ public:
     /// The (sphere, mesh) candidate groups and the mesh contacts of the last step.
     const MeshContactList& meshContacts() const { return m_meshContacts; }
     const std::vector<Material>& materials() const { return m_materials; }
+    /// The friction coefficient μ of contacts between materials a and b (mixed as the law
+    /// uses it). Ids must be valid.
+    Real pairFriction(MaterialId a, MaterialId b) const { return pairParams(a, b).friction; }
     const ContactSet& sphereContacts() const { return m_sphereContacts; }
     const ContactSet& wallContacts() const { return m_wallContacts; }
     /// Number of contact-list builds so far.
@@ -184,6 +207,9 @@ private:
     std::vector<ForcePartitions::Accumulator> m_wallLoads; ///< per wall contact, on the sphere
     /// Wall contacts of sphere s are [m_wallStart[s], m_wallStart[s+1]) (keys sorted by sphere).
     std::vector<std::int32_t> m_wallStart;
+    /// Frictional work of sphere–sphere contacts dropped from the list since the last
+    /// consumeFrictionalWork, per sphere (half of each contact's work to each sphere), J.
+    std::vector<Real> m_droppedWork;
     std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (their loads reduced)
     std::vector<BodyId> m_activeClumps; ///< active bodies of several spheres (members placed)
     bool m_hasIdleClumps = false;       ///< some clump has no candidate contact

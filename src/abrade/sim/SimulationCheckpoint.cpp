@@ -34,7 +34,7 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1736, "Simulation changed");
+static_assert(sizeof(Simulation) == 1760, "Simulation changed");
 #endif
 
 namespace {
@@ -264,6 +264,7 @@ struct SimulationCheckpoint {
         visit("sim.contacts", [&](auto& a) {
             contactSetFields(a, sim.m_sphereContacts);
             contactSetFields(a, sim.m_wallContacts);
+            a(sim.m_droppedWork);
         });
         visit("sim.mesh-contacts", [&](auto& a) { meshContactFields(a, meshArrays); });
         // The rest is derived from the above by indexContacts() and the rebuilds in
@@ -350,6 +351,8 @@ void SimulationCheckpoint::check(const Simulation& sim, const MeshContactArrays&
     require(keysValid(sim.m_sphereContacts, s.size(), true) &&
                 keysValid(sim.m_wallContacts, sim.m_planes.size(), false),
             "sim.contacts", "keys unsorted, out of range, or arrays of different lengths");
+    require(sim.m_droppedWork.size() <= s.size(), "sim.contacts",
+            "dropped frictional work for more spheres than there are");
 
     const std::size_t groups = mesh.keys.size(), contacts = mesh.normal.size();
     bool ok = mesh.candidateCount.size() == groups && mesh.contactCount.size() == groups &&

@@ -28,8 +28,9 @@ TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
     // The soft test rock (docs: SmallSample.hpp) has overlaps 40 times those of granite, so
     // the servo caps may be 5 times the default.
     const ServoSettings servo{0.2, 0.1, 0.1};
+    ClumpWear noWear(sim, WearSettings{});
     const IsotropicResult r =
-        compressIsotropically(sim, sample.cell, stage, servo, [](const std::string&) {});
+        compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
 
     // The stage's convergence test, read back: the membrane through the stage's own measure
     // (MembraneServo::stress), the platens from the walls' forces.

@@ -24,7 +24,8 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     IsotropicStageConfig stage;
     stage.name = "iso";
     stage.pressure = 5e3;
-    compressIsotropically(sim, sample.cell, stage, servo, [](const std::string&) {});
+    ClumpWear noWear(sim, WearSettings{});
+    compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
 
     ShearTestConfig test;
     test.name = "shear";
@@ -34,9 +35,10 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     test.finalAxialStrain = 0.02;
     test.outputInterval = 1e-3;
     std::vector<ShearMeasurement> rows;
-    runShearTest(
-        sim, sample.cell, test, stage.pressure, servo,
-        [&](const ShearMeasurement& m) { rows.push_back(m); }, [](const std::string&) {});
+    ShearTestOutputs outputs;
+    outputs.measure = [&](const ShearMeasurement& m) { rows.push_back(m); };
+    outputs.progress = [](const std::string&) {};
+    runShearTest(sim, sample.cell, test, stage.pressure, servo, noWear, outputs);
 
     ASSERT_GE(rows.size(), 20u);
     EXPECT_EQ(rows.front().axialStrain, 0.0);

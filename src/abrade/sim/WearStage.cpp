@@ -1,0 +1,84 @@
+/// What the wear model (wear/ClumpWear) needs from the engine: the frictional work done at
+/// each sphere's contacts, and the reshaping of a clump that has lost volume.
+
+#include "abrade/sim/Simulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace abrade {
+
+void Simulation::consumeFrictionalWork(std::span<Real> perSphere) {
+    if (perSphere.size() != m_spheres.size())
+        throw std::invalid_argument("consumeFrictionalWork: one entry per sphere expected");
+    m_droppedWork.resize(m_spheres.size(), 0);
+    for (std::size_t s = 0; s < perSphere.size(); ++s) {
+        perSphere[s] += m_droppedWork[s];
+        m_droppedWork[s] = 0;
+    }
+    ContactSet& contacts = m_sphereContacts;
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        Real& work = contacts.history[k].frictionalWork;
+        if (work == 0) continue;
+        perSphere[std::size_t(contacts.first[k])] += 0.5 * work;
+        perSphere[std::size_t(contacts.second[k])] += 0.5 * work;
+        work = 0;
+    }
+}
+
+void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
+                             const MassProperties& props) {
+    if (body < 0 || std::size_t(body) >= m_bodies.size())
+        throw std::invalid_argument("reshapeBody: unknown body id");
+    BodyStore& b = m_bodies;
+    if (members.size() != std::size_t(b.sphereCount[body]))
+        throw std::invalid_argument("reshapeBody: the member count of a body cannot change");
+    bool anyLeft = false;
+    for (const Sphere& m : members) {
+        if (!(m.radius >= 0) || !std::isfinite(m.radius) || !m.centre.allFinite())
+            throw std::invalid_argument("reshapeBody: a member needs a finite radius >= 0");
+        anyLeft = anyLeft || m.radius > 0;
+    }
+    if (!anyLeft) throw std::invalid_argument("reshapeBody: no member sphere left");
+    if (!(props.mass > 0) || !(props.principalMoments.minCoeff() > 0) ||
+        !props.centroid.allFinite())
+        throw std::invalid_argument("reshapeBody: a body needs a positive mass and inertia");
+
+    // The new body frame: origin at the new centroid, axes the new principal axes (columns
+    // of props.principalAxes, a proper rotation in the old body frame).
+    const Quat q = b.orientation[body];
+    const Vec3 shift = q * props.centroid;
+    const Quat newOrientation = (q * Quat(props.principalAxes)).normalized();
+    const Vec3 omega = b.angularVelocity[body];
+    b.position[body] += shift;
+    b.velocity[body] += omega.cross(shift); // the material point now at the centroid
+    b.orientation[body] = newOrientation;
+    b.mass[body] = props.mass;
+    b.inverseMass[body] = 1 / props.mass;
+    b.principalInertia[body] = props.principalMoments;
+    b.inverseInertia[body] = props.principalMoments.cwiseInverse();
+    b.angularMomentum[body] =
+        newOrientation *
+        Vec3(props.principalMoments.cwiseProduct(newOrientation.conjugate() * omega));
+
+    const Mat3 toNewFrame = props.principalAxes.transpose();
+    Real reach = 0, bound = 0;
+    const SphereId first = b.firstSphere[body];
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        const SphereId s = first + SphereId(k);
+        const Vec3 local = toNewFrame * (members[k].centre - props.centroid);
+        m_spheres.localPosition[std::size_t(s)] = local;
+        m_spheres.geometry[std::size_t(s)].radius = members[k].radius;
+        if (members[k].radius == 0) continue; // merged: takes part in nothing
+        reach = std::max(reach, local.norm());
+        bound = std::max(bound, local.norm() + members[k].radius);
+    }
+    b.memberReach[body] = reach;
+    b.boundingRadius[body] = bound;
+    placeMembers(body);
+    // New contacts of the moved member, and the time step of the new masses, come with the
+    // next step's preparation; histories are carried by key.
+    m_prepared = false;
+}
+
+} // namespace abrade
