@@ -104,6 +104,22 @@ struct Defect {
     std::string from, to, expected;
 };
 
+TEST(TriaxialExperimentLoader, ReadsTheWearSeriesAndDefaultsToNoWear) {
+    EXPECT_EQ(parse(kMinimal).wear.coefficients, std::vector<Real>{0.0});
+    const TriaxialExperimentConfig c = parse(kMinimal + R"(
+[wear]
+coefficients = [0, 1e-8, 1e-7]
+batch_fraction = 0.005
+interval = 50
+abrade_walls = true
+)");
+    EXPECT_EQ(c.wear.coefficients, (std::vector<Real>{0.0, 1e-8, 1e-7}));
+    EXPECT_EQ(c.wear.batchFraction, 0.005);
+    EXPECT_EQ(c.wear.interval, 50);
+    EXPECT_TRUE(c.wear.abradeWalls);
+    EXPECT_EQ(c.wear.volumeTolerance, 0.01);
+}
+
 TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
     const Defect defects[] = {
         {"count = 700", "count = 700\nmass = 3", "key 'particles.mass': expected exactly one"},
@@ -131,6 +147,17 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "key 'test[0].deviator_rate': missing"},
         {"[sample]", "[cell]\nplaten_material = \"steel\"\n[sample]",
          "key 'cell.platen_material': expected the name of a [[material]]"},
+        {"[sample]", "[wear]\ncoefficients = [0, -1e-8]\n[sample]",
+         "key 'wear.coefficients[1]': expected a number >= 0"},
+        {"[sample]", "[wear]\ncoefficients = [1e-8, 1e-8]\n[sample]",
+         "key 'wear.coefficients[1]'"},
+        {"[sample]", "[wear]\ncoefficients = []\n[sample]", "key 'wear.coefficients'"},
+        {"[sample]", "[wear]\nbatch_fraction = 0\n[sample]", "key 'wear.batch_fraction'"},
+        {"[sample]", "[wear]\ninterval = 0\n[sample]", "key 'wear.interval'"},
+        {"[sample]", "[wear]\nvolume_tolerance = 0.5\n[sample]", "key 'wear.volume_tolerance'"},
+        {"[sample]", "[wear]\nk = 1e-8\n[sample]", "key 'wear.k': unknown key"},
+        {"directory = \"out/t\"", "directory = \"out/t\"\nvtk_interval = 0",
+         "key 'output.vtk_interval'"},
     };
     for (const Defect& d : defects) {
         std::string text = kMinimal;
