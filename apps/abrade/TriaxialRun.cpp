@@ -121,8 +121,8 @@ private:
         if (job.test < 0)
             runIsotropicStages(m_config, series, m_out, m_options.resume, m_servo, toStderr);
         else
-            runShearTestFromCheckpoint(m_config, series, std::size_t(job.test), m_servo,
-                                       toStderr);
+            runShearTestFromCheckpoint(m_config, series, std::size_t(job.test), m_options.resume,
+                                       m_servo, toStderr);
     }
 
     /// Runs the jobs in up to options.jobs child processes; a test waits for its series'

@@ -146,6 +146,9 @@ struct TriaxialOutputConfig {
     /// During a test, a VTK frame every this much axial strain (fraction), > 0; std::nullopt:
     /// none (only the end frame, when vtk is on).
     std::optional<Real> vtkInterval;
+    /// Steps between two checkpoints of a running shear test (SERIES/<test>/test.ckpt, from
+    /// which --resume continues), >= 1.
+    std::int64_t checkpointInterval = 100000;
 };
 
 /// A whole triaxial experiment file.

@@ -223,11 +223,13 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
 /// [output].
 TriaxialOutputConfig parseOutput(const TomlReader& root) {
     const TomlReader section =
-        root.table("output", {"directory", "vtk", "vtk_interval"});
+        root.table("output", {"directory", "vtk", "vtk_interval", "checkpoint_interval"});
     TriaxialOutputConfig output;
     output.directory = section.string("directory");
     output.vtk = section.optionalBoolean("vtk").value_or(true);
     output.vtkInterval = section.optionalReal("vtk_interval", Interval::positive());
+    output.checkpointInterval =
+        section.optionalInteger("checkpoint_interval", 1).value_or(output.checkpointInterval);
     return output;
 }
 

@@ -10,11 +10,30 @@ namespace abrade {
 namespace {
 
 constexpr std::string_view kCellSection = "lab.cell";
+constexpr std::string_view kTestSection = "lab.shear-test";
+
+/// The fields of a ShearTestState, in file order, for the writer or the reader.
+template <class Archive, class State> void testFields(Archive& a, State& t) {
+    a(t.part);
+    a(t.initialHeight);
+    a(t.initialVolume);
+    a(t.startTime);
+    a(t.meanDiameter);
+    a(t.lostAtStart);
+    a(t.stressStart);
+    a(t.nextOutput);
+    a(t.nextFrame);
+    a(t.lastStrain);
+    a(t.lastTime);
+    a(t.frames);
+    a(t.rows);
+}
 
 } // namespace
 
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell, const ClumpWear* wear) {
+                          const TriaxialCell& cell, const ClumpWear* wear,
+                          const ShearTestState* test) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -25,6 +44,11 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
     s.write(cell.rows);
     s.write(cell.radius);
     if (wear) wear->save(writer);
+    if (test) {
+        CheckpointSectionWriter& t = writer.section(kTestSection);
+        auto write = [&](const auto& value) { t.write(value); };
+        testFields(write, *test);
+    }
     writer.write(path);
 }
 
@@ -70,6 +94,17 @@ WornSample loadWornSample(const std::filesystem::path& path, int threads,
     worn.wear = reader.hasSection("lab.wear")
                     ? std::make_unique<ClumpWear>(ClumpWear::restore(reader, sim, settings))
                     : std::make_unique<ClumpWear>(sim, settings);
+    if (reader.hasSection(kTestSection)) {
+        CheckpointSectionReader t = reader.section(kTestSection);
+        auto read = [&](auto& value) { t.read(value); };
+        testFields(read, worn.test);
+        t.finish();
+        const std::size_t columns = shearColumns().size();
+        if (!(worn.test.part >= 1 && worn.test.part <= 3 && worn.test.initialHeight > 0 &&
+              worn.test.initialVolume > 0 && worn.test.rows.size() % columns == 0 &&
+              !worn.test.rows.empty()))
+            t.fail("the shear test state is inconsistent");
+    }
     return worn;
 }
 

@@ -3,6 +3,7 @@
 /// the ids and dimensions of the triaxial cell (docs/checkpoint-format.md).
 
 #include "abrade/lab/SamplePreparation.hpp"
+#include "abrade/lab/ShearTest.hpp"
 #include "abrade/wear/ClumpWear.hpp"
 
 #include <filesystem>
@@ -11,9 +12,11 @@
 namespace abrade {
 
 /// Writes the simulation and the cell of `sample` to `path` atomically, with the wear state
-/// when `wear` is given (section "lab.wear").
+/// when `wear` is given (section "lab.wear") and the state of a running shear test when
+/// `test` is (section "lab.shear-test").
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell, const ClumpWear* wear = nullptr);
+                          const TriaxialCell& cell, const ClumpWear* wear = nullptr,
+                          const ShearTestState* test = nullptr);
 
 /// A simulation and its cell read back from `path` (the report is not stored), with
 /// `threads` worker threads. Throws InputError naming the file for a missing, corrupted,
@@ -26,6 +29,8 @@ struct WornSample {
     /// Restored from the file's "lab.wear" section, or, for a file without one (a fresh
     /// sample), wear starting from the sample as it is.
     std::unique_ptr<ClumpWear> wear;
+    /// The running shear test saved with it, or a fresh state (a stage checkpoint).
+    ShearTestState test;
 };
 
 /// loadSampleCheckpoint, and the wear state with `settings`. Throws InputError naming the

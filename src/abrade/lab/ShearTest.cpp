@@ -26,26 +26,23 @@ Real meanDiameter(const Simulation& sim) {
     return b.size() == 0 ? 0 : sum / Real(b.size());
 }
 
-/// Measures the sample against its state at the start of the test.
+/// Measures the sample against its state at the start of the test (kept in the test state).
 class ShearGauge {
 public:
-    ShearGauge(const Simulation& sim, const TriaxialCell& cell, Real pressure,
-               const ClumpWear& wear)
-        : m_cell(cell), m_pressure(pressure), m_h0(cellHeight(sim, cell)),
-          m_v0(enclosedVolume(sim, cell)), m_t0(sim.time()), m_diameter(meanDiameter(sim)),
-          m_density(sim.materials()[sim.sphereMaterials()[0]].density),
-          m_wear(wear), m_lostAtStart(wear.massLostPercent(sim)) {}
+    ShearGauge(const TriaxialCell& cell, Real pressure, const ClumpWear& wear,
+               const ShearTestState& state, Real density)
+        : m_cell(cell), m_pressure(pressure), m_wear(wear), m_state(state), m_density(density) {}
 
     Real axialStrain(const Simulation& sim) const {
-        return (m_h0 - cellHeight(sim, m_cell)) / m_h0;
+        return (m_state.initialHeight - cellHeight(sim, m_cell)) / m_state.initialHeight;
     }
-    Real initialHeight() const { return m_h0; }
 
     ShearMeasurement measure(const Simulation& sim, MembraneServo& membrane,
                              Real strainRate) const {
         ShearMeasurement m;
         m.axialStrain = axialStrain(sim);
-        m.volumetricStrain = (m_v0 - enclosedVolume(sim, m_cell)) / m_v0;
+        m.volumetricStrain =
+            (m_state.initialVolume - enclosedVolume(sim, m_cell)) / m_state.initialVolume;
         const auto [bottom, top] = platenStresses(sim, m_cell);
         m.sigma1 = 0.5 * (bottom + top);
         m.sigma3 = m_pressure;
@@ -55,19 +52,21 @@ public:
         m.sinPhiMobilised = (m.sigma1 - m.sigma3) / (m.sigma1 + m.sigma3);
         m.coordination = coordinationNumber(sim);
         m.kineticEnergy = sim.stats().kineticEnergy;
-        m.inertialNumber = std::abs(strainRate) * m_diameter * std::sqrt(m_density / m.p);
+        m.inertialNumber =
+            std::abs(strainRate) * m_state.meanDiameter * std::sqrt(m_density / m.p);
         m.membraneStress = membrane.stress(sim).mean;
-        m.time = sim.time() - m_t0;
+        m.time = sim.time() - m_state.startTime;
         m.massLostTotalPercent = m_wear.massLostPercent(sim);
-        m.massLostPercent = m.massLostTotalPercent - m_lostAtStart;
+        m.massLostPercent = m.massLostTotalPercent - m_state.lostAtStart;
         return m;
     }
 
 private:
     TriaxialCell m_cell;
-    Real m_pressure, m_h0, m_v0, m_t0, m_diameter, m_density;
+    Real m_pressure;
     const ClumpWear& m_wear;
-    Real m_lostAtStart;
+    const ShearTestState& m_state;
+    Real m_density;
 };
 
 } // namespace
@@ -110,41 +109,51 @@ std::vector<double> shearRow(const ShearMeasurement& m) {
 
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
                   Real pressure, const ServoSettings& servo, ClumpWear& wear,
-                  const ShearTestOutputs& outputs) {
+                  ShearTestState& state, const ShearTestOutputs& outputs) {
     using Clock = std::chrono::steady_clock;
+    enum Part : std::int32_t { kStart = 0, kStressControlled = 1, kStrainControlled = 2, kDone = 3 };
     MembraneServo membrane(cell, servo);
-    const ShearGauge gauge(sim, cell, pressure, wear);
-    Real nextOutput = 0, nextFrame = 0;
-    int frames = 0;
-    Real lastStrain = 0, lastTime = sim.time();
+    if (state.part == kStart) {
+        state.initialHeight = cellHeight(sim, cell);
+        state.initialVolume = enclosedVolume(sim, cell);
+        state.startTime = state.lastTime = sim.time();
+        state.meanDiameter = meanDiameter(sim);
+        state.lostAtStart = wear.massLostPercent(sim);
+    }
+    const ShearGauge gauge(cell, pressure, wear, state,
+                           sim.materials()[sim.sphereMaterials()[0]].density);
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
     const std::int64_t firstStep = sim.stepCount();
+    const Real firstStrain = gauge.axialStrain(sim);
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
     auto maybeMeasure = [&](bool force, const char* part) {
         const Real strain = gauge.axialStrain(sim);
-        if (outputs.frame && outputs.frameInterval > 0 && strain >= nextFrame) {
-            outputs.frame(frames++);
-            while (nextFrame <= strain)
-                nextFrame += outputs.frameInterval;
+        if (outputs.frame && outputs.frameInterval > 0 && strain >= state.nextFrame) {
+            outputs.frame(state.frames++);
+            while (state.nextFrame <= strain)
+                state.nextFrame += outputs.frameInterval;
         }
-        if (!force && strain < nextOutput) return;
-        const Real dt = sim.time() - lastTime;
-        const Real rate = dt > 0 ? (strain - lastStrain) / dt : test.axialStrainRate;
+        if (!force && strain < state.nextOutput) return;
+        const Real dt = sim.time() - state.lastTime;
+        const Real rate = dt > 0 ? (strain - state.lastStrain) / dt : test.axialStrainRate;
         const ShearMeasurement m = gauge.measure(sim, membrane, rate);
+        const std::vector<double> row = shearRow(m);
+        state.rows.insert(state.rows.end(), row.begin(), row.end());
         outputs.measure(m);
-        lastStrain = strain, lastTime = sim.time();
-        while (nextOutput <= strain)
-            nextOutput += test.outputInterval;
+        state.lastStrain = strain, state.lastTime = sim.time();
+        while (state.nextOutput <= strain)
+            state.nextOutput += test.outputInterval;
         const auto now = Clock::now();
         if (now - lastReport > std::chrono::seconds(5)) {
             lastReport = now;
             const Real wall = std::chrono::duration<Real>(now - wallStart).count();
             const Real stepsPerSecond = Real(sim.stepCount() - firstStep) / wall;
-            // Time left from the strain reached so far (the strain-controlled part is most
-            // of a test and runs at a constant rate).
-            const Real left = strain > 0 ? wall * (test.finalAxialStrain - strain) / strain : 0;
+            // Time left at the strain rate of this process so far (the strain-controlled
+            // part is most of a test and runs at a constant rate).
+            const Real done = strain - firstStrain;
+            const Real left = done > 0 ? wall * (test.finalAxialStrain - strain) / done : 0;
             outputs.progress(fmt::format(
                 "[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, I {:.2g}, "
                 "mass lost {:.4f}%, {:.0f} steps/s, about {:.0f} min left",
@@ -152,39 +161,54 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
                 m.inertialNumber, m.massLostPercent, stepsPerSecond, left / 60));
         }
     };
-    maybeMeasure(true, "start");
+    auto stepAndWear = [&] {
+        sim.step();
+        wear.afterStep(sim);
+    };
+    // Every checkpointInterval steps, at the end of a loop turn (where a resumed test
+    // continues from).
+    auto maybeCheckpoint = [&] {
+        if (outputs.checkpoint && outputs.checkpointInterval > 0 &&
+            sim.stepCount() % outputs.checkpointInterval == 0)
+            outputs.checkpoint(state);
+    };
+    if (state.part == kStart) {
+        maybeMeasure(true, "start");
+        state.part = test.stressControlledRatio > 0 ? kStressControlled : kStrainControlled;
+        state.stressStart = sim.time();
+    }
 
     // Stress-controlled: σ1 = p + (deviator rate)·t until q/p′ reaches the set ratio.
-    if (test.stressControlledRatio > 0) {
-        const Real start = sim.time();
-        while (true) {
-            const Real target = pressure + test.deviatorRate * (sim.time() - start);
-            membrane.drive(sim, pressure, topPlatenServoSpeed(sim, cell, target, servo));
-            sim.step();
-            wear.afterStep(sim);
-            maybeMeasure(false, "stress-controlled");
-            const auto [bottom, top] = platenStresses(sim, cell);
-            const Real sigma1 = 0.5 * (bottom + top);
-            const Real ratio = (sigma1 - pressure) / ((sigma1 + 2 * pressure) / 3);
-            if (ratio >= test.stressControlledRatio) break;
-            if (sim.time() - start > kMaxStressControlledTime)
-                throw NumericalError(fmt::format(
-                    "test '{}': the stress-controlled part did not reach q/p = {:.3g} within "
-                    "{:.3g} s (q/p = {:.3g}); lower stress_controlled_ratio",
-                    test.name, test.stressControlledRatio, kMaxStressControlledTime, ratio));
-        }
+    while (state.part == kStressControlled) {
+        const Real target = pressure + test.deviatorRate * (sim.time() - state.stressStart);
+        membrane.drive(sim, pressure, topPlatenServoSpeed(sim, cell, target, servo));
+        stepAndWear();
+        maybeMeasure(false, "stress-controlled");
+        const auto [bottom, top] = platenStresses(sim, cell);
+        const Real sigma1 = 0.5 * (bottom + top);
+        const Real ratio = (sigma1 - pressure) / ((sigma1 + 2 * pressure) / 3);
+        if (ratio >= test.stressControlledRatio) state.part = kStrainControlled;
+        else if (sim.time() - state.stressStart > kMaxStressControlledTime)
+            throw NumericalError(fmt::format(
+                "test '{}': the stress-controlled part did not reach q/p = {:.3g} within "
+                "{:.3g} s (q/p = {:.3g}); lower stress_controlled_ratio",
+                test.name, test.stressControlledRatio, kMaxStressControlledTime, ratio));
+        maybeCheckpoint();
     }
 
     // Strain-controlled: the top platen at −ε̇ h0.
-    const Real speed = -test.axialStrainRate * gauge.initialHeight();
-    while (gauge.axialStrain(sim) < test.finalAxialStrain) {
+    const Real speed = -test.axialStrainRate * state.initialHeight;
+    while (state.part == kStrainControlled && gauge.axialStrain(sim) < test.finalAxialStrain) {
         membrane.drive(sim, pressure, speed);
-        sim.step();
-        wear.afterStep(sim);
+        stepAndWear();
         maybeMeasure(false, "strain-controlled");
+        maybeCheckpoint();
     }
-    wear.flush(sim);
-    maybeMeasure(true, "end");
+    if (state.part != kDone) {
+        wear.flush(sim);
+        maybeMeasure(true, "end");
+        state.part = kDone;
+    }
     setCellMotion(sim, cell, 0, {});
 }
 

@@ -47,6 +47,27 @@ using MeasurementSink = std::function<void(const ShearMeasurement&)>;
 /// Asked to write VTK frame number `index` (0, 1, ...) of the running test.
 using FrameSink = std::function<void(int index)>;
 
+/// Where a running shear test is: everything its loop carries from step to step besides the
+/// simulation, the cell and the wear, so that a test saved in a checkpoint continues bit for
+/// bit (lab/SampleCheckpoint.hpp). A fresh value starts a test.
+struct ShearTestState {
+    /// The part being run: 0 not started, 1 stress-controlled, 2 strain-controlled, 3 done.
+    std::int32_t part = 0;
+    /// The sample at the start: height between the platens (m), enclosed volume (m³),
+    /// simulated time (s), mean volume-equivalent diameter (m), mass lost before (%).
+    Real initialHeight = 0, initialVolume = 0, startTime = 0, meanDiameter = 0, lostAtStart = 0;
+    /// Simulated time the stress-controlled part began, s.
+    Real stressStart = 0;
+    /// Axial strain of the next row and of the next frame.
+    Real nextOutput = 0, nextFrame = 0;
+    /// Axial strain and time of the last row (the strain rate of the inertial number).
+    Real lastStrain = 0, lastTime = 0;
+    /// Frames written.
+    std::int32_t frames = 0;
+    /// The rows so far, shearRow() after shearRow().
+    std::vector<double> rows;
+};
+
 /// Where the results of a shear test go.
 struct ShearTestOutputs {
     /// Every measurement row.
@@ -57,15 +78,20 @@ struct ShearTestOutputs {
     FrameSink frame;
     /// Axial strain between two frames (fraction); 0: no frames.
     Real frameInterval = 0;
+    /// Called every checkpointInterval steps of the simulation with the test's state.
+    std::function<void(const ShearTestState&)> checkpoint;
+    /// Steps between two checkpoint calls; 0: none.
+    std::int64_t checkpointInterval = 0;
 };
 
 /// Runs `test` on the sample in `cell` at confining pressure `pressure` (Pa), `wear`
 /// abrading the particles: a measurement at the start and then every test.outputInterval of
-/// axial strain, and one at the end (after the wear still pending has been realised).
-/// NumericalError if the stress-controlled part does not reach its ratio within 10 s of
-/// simulated time.
+/// axial strain, and one at the end (after the wear still pending has been realised). Starts
+/// from `state` (a fresh value: from the beginning; a saved one: where it was saved, the
+/// measurements already made are not repeated) and leaves it done. NumericalError if the
+/// stress-controlled part does not reach its ratio within 10 s of simulated time.
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
                   Real pressure, const ServoSettings& servo, ClumpWear& wear,
-                  const ShearTestOutputs& outputs);
+                  ShearTestState& state, const ShearTestOutputs& outputs);
 
 } // namespace abrade

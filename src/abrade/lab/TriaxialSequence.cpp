@@ -83,6 +83,10 @@ std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTest
     return series.folder / test.name / "series.csv";
 }
 
+std::filesystem::path testCheckpointPath(const SeriesLayout& series, const ShearTestConfig& test) {
+    return series.folder / test.name / "test.ckpt";
+}
+
 void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
                          bool resume, const ProgressSink& progress) {
     const std::filesystem::path sampleFile = sampleCheckpointPath(out);
@@ -139,17 +143,27 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
 }
 
 void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const SeriesLayout& series,
-                                std::size_t index, const ServoSettings& servo,
+                                std::size_t index, bool resume, const ServoSettings& servo,
                                 const ProgressSink& progress) {
     const ShearTestConfig& test = config.tests.at(index);
     const IsotropicStageConfig& stage = config.stages.at(test.fromStage);
-    WornSample state = loadWornSample(stageCheckpointPath(series, stage), threadsOf(config.run),
-                                      wearSettings(config.wear, series.coefficient));
+    const std::filesystem::path checkpoint = testCheckpointPath(series, test);
+    const bool midway = resume && std::filesystem::exists(checkpoint);
+    WornSample state =
+        loadWornSample(midway ? checkpoint : stageCheckpointPath(series, stage),
+                       threadsOf(config.run), wearSettings(config.wear, series.coefficient));
     Simulation& sim = *state.sample.sim;
     const TriaxialCell& cell = state.sample.cell;
     const std::filesystem::path folder = series.folder / test.name;
     std::filesystem::create_directories(folder);
     CsvSeries csv(testSeriesPath(series, test), shearColumns());
+    // The rows made before the checkpoint, as they were.
+    const std::size_t columns = csv.columns().size();
+    for (std::size_t at = 0; at < state.test.rows.size(); at += columns)
+        csv.addRow(std::span<const double>(state.test.rows).subspan(at, columns));
+    if (midway)
+        progress(fmt::format("[{}] {}: resumed from {} ({} rows)", series.name, test.name,
+                             checkpoint.string(), state.test.rows.size() / columns));
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { csv.addRow(shearRow(m)); };
     outputs.progress = [&](const std::string& line) {
@@ -162,11 +176,17 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
                        state.wear->wornVolume());
         };
     }
-    runShearTest(sim, cell, test, stage.pressure, servo, *state.wear, outputs);
+    outputs.checkpointInterval = config.output.checkpointInterval;
+    outputs.checkpoint = [&](const ShearTestState& now) {
+        saveSampleCheckpoint(checkpoint, sim, cell, state.wear.get(), &now);
+    };
+    runShearTest(sim, cell, test, stage.pressure, servo, *state.wear, state.test, outputs);
     if (state.wear->active()) writeParticleWear(sim, *state.wear, folder / "particles.csv");
     if (config.output.vtk) writeFrame(sim, cell, folder, {}, state.wear->wornVolume());
-    // Last: a complete series.csv marks the test done (resume skips it).
+    // A complete series.csv marks the test done (resume skips it); its checkpoint is then
+    // of no more use.
     csv.finish();
+    std::filesystem::remove(checkpoint);
 }
 
 void writeRunManifest(const TriaxialExperimentConfig& config, const std::filesystem::path& out,

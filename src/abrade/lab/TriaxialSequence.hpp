@@ -49,12 +49,17 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                         const std::filesystem::path& out, bool resume, const ServoSettings& servo,
                         const ProgressSink& progress);
 
-/// Runs shear test `index` of `config` in `series` from its stage's checkpoint, writing
-/// SERIES/<test>/series.csv (as series.csv.partial until complete), a VTK frame of the end
-/// state if output.vtk, frames during the test every output.vtkInterval, and
+/// SERIES/<test>/test.ckpt: the checkpoint of a running test.
+std::filesystem::path testCheckpointPath(const SeriesLayout& series, const ShearTestConfig& test);
+
+/// Runs shear test `index` of `config` in `series` from its stage's checkpoint — or, with
+/// `resume`, from the test's own checkpoint when there is one — writing
+/// SERIES/<test>/series.csv (as series.csv.partial until complete), a checkpoint every
+/// output.checkpointInterval steps (removed once the test is complete), a VTK frame of the
+/// end state if output.vtk, frames during the test every output.vtkInterval, and
 /// SERIES/<test>/particles.csv (per-particle wear: docs/wear.md).
 void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const SeriesLayout& series,
-                                std::size_t index, const ServoSettings& servo,
+                                std::size_t index, bool resume, const ServoSettings& servo,
                                 const ProgressSink& progress);
 
 /// Writes OUT/run.json (atomically): the experiment file and, per series, its coefficient and

@@ -4,6 +4,7 @@
 
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/lab/IsotropicCompression.hpp"
+#include "abrade/lab/SampleCheckpoint.hpp"
 
 #include "unit/lab/SmallSample.hpp"
 
@@ -38,7 +39,8 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { rows.push_back(m); };
     outputs.progress = [](const std::string&) {};
-    runShearTest(sim, sample.cell, test, stage.pressure, servo, noWear, outputs);
+    ShearTestState state;
+    runShearTest(sim, sample.cell, test, stage.pressure, servo, noWear, state, outputs);
 
     ASSERT_GE(rows.size(), 20u);
     EXPECT_EQ(rows.front().axialStrain, 0.0);
@@ -72,6 +74,70 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     EXPECT_GE(largestRatio, 0.5);
     ASSERT_GT(strainControlled, 5);
     EXPECT_GT(meanQ / strainControlled, 0);
+}
+
+} // namespace
+} // namespace abrade
+
+namespace abrade {
+namespace {
+
+TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "shear-resume";
+    const TriaxialExperimentConfig config = test::smallSample(folder);
+    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    Simulation& sim = *sample.sim;
+    const ServoSettings servo{0.2, 0.1, 0.1};
+    IsotropicStageConfig stage;
+    stage.name = "iso";
+    stage.pressure = 5e3;
+    WearSettings settings;
+    settings.coefficient = 1e-5;
+    ClumpWear wear(sim, settings);
+    compressIsotropically(sim, sample.cell, stage, servo, wear, [](const std::string&) {});
+
+    ShearTestConfig test;
+    test.name = "shear";
+    test.stressControlledRatio = 0.3;
+    test.deviatorRate = 5e4;
+    test.axialStrainRate = 0.2;
+    test.finalAxialStrain = 0.01;
+    test.outputInterval = 1e-3;
+    // Through, saving a checkpoint once, in the strain-controlled part.
+    const std::filesystem::path file = folder / "test.ckpt";
+    std::vector<double> through;
+    bool saved = false;
+    ShearTestOutputs outputs;
+    outputs.measure = [&](const ShearMeasurement& m) {
+        const std::vector<double> row = shearRow(m);
+        through.insert(through.end(), row.begin(), row.end());
+    };
+    outputs.progress = [](const std::string&) {};
+    outputs.checkpointInterval = 500;
+    outputs.checkpoint = [&](const ShearTestState& state) {
+        if (saved || state.part != 2 || state.rows.size() < 3 * shearColumns().size()) return;
+        saveSampleCheckpoint(file, sim, sample.cell, &wear, &state);
+        saved = true;
+    };
+    ShearTestState state;
+    runShearTest(sim, sample.cell, test, stage.pressure, servo, wear, state, outputs);
+    ASSERT_TRUE(saved);
+    ASSERT_GT(wear.totals().events, 0);
+
+    // Resumed: the rows before the checkpoint come with it, the rest are made again.
+    WornSample resumed = loadWornSample(file, 1, settings);
+    std::vector<double> again = resumed.test.rows;
+    ASSERT_LT(again.size(), through.size());
+    outputs.checkpoint = {};
+    outputs.measure = [&](const ShearMeasurement& m) {
+        const std::vector<double> row = shearRow(m);
+        again.insert(again.end(), row.begin(), row.end());
+    };
+    runShearTest(*resumed.sample.sim, resumed.sample.cell, test, stage.pressure, servo,
+                 *resumed.wear, resumed.test, outputs);
+    EXPECT_EQ(again, through);
+    EXPECT_EQ(resumed.test.rows, state.rows);
 }
 
 } // namespace

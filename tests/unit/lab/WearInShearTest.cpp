@@ -44,7 +44,8 @@ WornShear shearWithWear(const WearSettings& settings) {
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { result.rows.push_back(m); };
     outputs.progress = [](const std::string&) {};
-    runShearTest(sim, sample.cell, test, stage.pressure, servo, wear, outputs);
+    ShearTestState state;
+    runShearTest(sim, sample.cell, test, stage.pressure, servo, wear, state, outputs);
     result.totals = wear.totals();
     result.initialMass = wear.initialMass();
     Real mass = 0;
