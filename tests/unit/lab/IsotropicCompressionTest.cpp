@@ -22,12 +22,8 @@ TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
     Simulation& sim = *sample.sim;
     const Real volumeBefore = enclosedVolume(sim, sample.cell);
 
-    IsotropicStageConfig stage;
-    stage.name = "iso";
-    stage.pressure = 5e3;
-    // The soft test rock (docs: SmallSample.hpp) has overlaps 40 times those of granite, so
-    // the servo caps may be 5 times the default.
-    const ServoSettings servo{0.2, 0.1, 0.1};
+    const IsotropicStageConfig stage = test::smallSampleStage();
+    const ServoSettings servo = test::smallSampleServo();
     ClumpWear noWear(sim, WearSettings{});
     const IsotropicResult r =
         compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});

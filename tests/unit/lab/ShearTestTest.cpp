@@ -21,20 +21,12 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     const TriaxialExperimentConfig config = test::smallSample(folder);
     PreparedSample sample = prepareSample(config, [](const std::string&) {});
     Simulation& sim = *sample.sim;
-    const ServoSettings servo{0.2, 0.1, 0.1}; // soft test rock: see IsotropicCompressionTest
-    IsotropicStageConfig stage;
-    stage.name = "iso";
-    stage.pressure = 5e3;
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
     ClumpWear noWear(sim, WearSettings{});
     compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
 
-    ShearTestConfig test;
-    test.name = "shear";
-    test.stressControlledRatio = 0.5;
-    test.deviatorRate = 5e4;
-    test.axialStrainRate = 0.2;
-    test.finalAxialStrain = 0.02;
-    test.outputInterval = 1e-3;
+    const ShearTestConfig test = test::shortShear(0.5, 0.02);
     std::vector<ShearMeasurement> rows;
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { rows.push_back(m); };
@@ -76,34 +68,20 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     EXPECT_GT(meanQ / strainControlled, 0);
 }
 
-} // namespace
-} // namespace abrade
-
-namespace abrade {
-namespace {
-
 TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
     const std::filesystem::path folder =
         std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "shear-resume";
     const TriaxialExperimentConfig config = test::smallSample(folder);
     PreparedSample sample = prepareSample(config, [](const std::string&) {});
     Simulation& sim = *sample.sim;
-    const ServoSettings servo{0.2, 0.1, 0.1};
-    IsotropicStageConfig stage;
-    stage.name = "iso";
-    stage.pressure = 5e3;
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
     WearSettings settings;
     settings.coefficient = 1e-5;
     ClumpWear wear(sim, settings);
     compressIsotropically(sim, sample.cell, stage, servo, wear, [](const std::string&) {});
 
-    ShearTestConfig test;
-    test.name = "shear";
-    test.stressControlledRatio = 0.3;
-    test.deviatorRate = 5e4;
-    test.axialStrainRate = 0.2;
-    test.finalAxialStrain = 0.01;
-    test.outputInterval = 1e-3;
+    const ShearTestConfig test = test::shortShear(0.3, 0.01);
     // Through, saving a checkpoint once, in the strain-controlled part.
     const std::filesystem::path file = folder / "test.ckpt";
     std::vector<double> through;

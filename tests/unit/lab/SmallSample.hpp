@@ -4,6 +4,7 @@
 
 #include "abrade/config/TriaxialExperiment.hpp"
 #include "abrade/io/ClumpTemplateFile.hpp"
+#include "abrade/lab/CellServo.hpp"
 
 #include <filesystem>
 
@@ -36,6 +37,33 @@ inline TriaxialExperimentConfig smallSample(const std::filesystem::path& folder)
     c.cell.membraneRows = 8;
     c.run.threads = 1;
     return c;
+}
+
+/// The servo settings for the soft test rock: its overlaps are 40 times those of granite, so
+/// the caps may be 5 times the default.
+inline ServoSettings smallSampleServo() {
+    return ServoSettings{0.2, 0.1, 0.1};
+}
+
+/// An isotropic stage to 5 kPa.
+inline IsotropicStageConfig smallSampleStage() {
+    IsotropicStageConfig stage;
+    stage.name = "iso";
+    stage.pressure = 5e3;
+    return stage;
+}
+
+/// A short shear test: stress-controlled to q/p' = `ratio` at 50 kPa/s (none when 0), then at
+/// 0.2 /s to `finalStrain`, a row every 0.1%.
+inline ShearTestConfig shortShear(Real ratio, Real finalStrain) {
+    ShearTestConfig test;
+    test.name = "shear";
+    test.stressControlledRatio = ratio;
+    test.deviatorRate = 5e4;
+    test.axialStrainRate = 0.2;
+    test.finalAxialStrain = finalStrain;
+    test.outputInterval = 1e-3;
+    return test;
 }
 
 } // namespace abrade::test

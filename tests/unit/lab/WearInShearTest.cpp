@@ -27,18 +27,12 @@ WornShear shearWithWear(const WearSettings& settings) {
     const TriaxialExperimentConfig config = test::smallSample(folder);
     PreparedSample sample = prepareSample(config, [](const std::string&) {});
     Simulation& sim = *sample.sim;
-    const ServoSettings servo{0.2, 0.1, 0.1}; // soft test rock: see IsotropicCompressionTest
-    IsotropicStageConfig stage;
-    stage.name = "iso";
-    stage.pressure = 5e3;
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
     ClumpWear noWear(sim, WearSettings{});
     compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
 
-    ShearTestConfig test;
-    test.name = "shear";
-    test.axialStrainRate = 0.2;
-    test.finalAxialStrain = 0.03;
-    test.outputInterval = 1e-3;
+    const ShearTestConfig test = test::shortShear(0, 0.03);
     WornShear result;
     ClumpWear wear(sim, settings);
     ShearTestOutputs outputs;
