@@ -45,6 +45,13 @@ void writeParticleWear(const Simulation& sim, const ClumpWear& wear,
     file.finish();
 }
 
+/// Progress lines that say which series they come from (series run side by side).
+ProgressSink seriesProgress(const SeriesLayout& series, const ProgressSink& progress) {
+    return [name = series.name, progress](const std::string& line) {
+        progress(fmt::format("[{}] {}", name, line));
+    };
+}
+
 std::string jsonString(const std::string& text) {
     std::string quoted = "\"";
     for (char c : text) {
@@ -123,11 +130,12 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
     }
     if (first == config.stages.size()) return;
     WornSample state = loadWornSample(from, threads, wearConfig);
+    const ProgressSink inSeries = seriesProgress(series, progress);
     for (std::size_t i = first; i < config.stages.size(); ++i) {
         const IsotropicStageConfig& stage = config.stages[i];
         Simulation& sim = *state.sample.sim;
         const IsotropicResult r = compressIsotropically(sim, state.sample.cell, stage, servo,
-                                                        *state.wear, progress);
+                                                        *state.wear, inSeries);
         saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
                              state.wear.get());
         progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
@@ -166,9 +174,7 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
                              checkpoint.string(), state.test.rows.size() / columns));
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { csv.addRow(shearRow(m)); };
-    outputs.progress = [&](const std::string& line) {
-        progress(fmt::format("[{}] {}", series.name, line));
-    };
+    outputs.progress = seriesProgress(series, progress);
     if (config.output.vtkInterval) {
         outputs.frameInterval = *config.output.vtkInterval;
         outputs.frame = [&](int frame) {
