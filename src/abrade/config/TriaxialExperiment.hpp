@@ -128,9 +128,12 @@ struct WearConfig {
     std::vector<Real> coefficients{0.0};
     /// A sphere recedes once its pending volume reaches this fraction of its ball volume,
     /// in (0, 1].
-    Real batchFraction = 0.01;
+    Real batchFraction = 0.001;
     /// Steps between two wear passes, >= 1.
     int interval = 100;
+    /// Steps between two passes that realise every pending volume, a multiple of interval;
+    /// 0: only at the end of a test.
+    std::int64_t realiseInterval = 100000;
     /// Whether platen and membrane contacts abrade the particles too.
     bool abradeWalls = false;
     /// Accuracy of each recession event's removed volume (fraction), in (0, 0.1].

@@ -237,7 +237,8 @@ TriaxialOutputConfig parseOutput(const TomlReader& root) {
 WearConfig parseWear(const TomlReader& root) {
     WearConfig wear;
     const auto section = root.optionalTable(
-        "wear", {"coefficients", "batch_fraction", "interval", "abrade_walls", "volume_tolerance"});
+        "wear", {"coefficients", "batch_fraction", "interval", "realise_interval", "abrade_walls",
+                 "volume_tolerance"});
     if (!section) return wear;
     if (section->has("coefficients")) {
         wear.coefficients.clear();
@@ -252,8 +253,14 @@ WearConfig parseWear(const TomlReader& root) {
         }
     }
     wear.batchFraction =
-        section->optionalReal("batch_fraction", Interval{0, 1, false, true}).value_or(0.01);
-    wear.interval = int(section->optionalInteger("interval", 1, 1'000'000).value_or(100));
+        section->optionalReal("batch_fraction", Interval{0, 1, false, true})
+            .value_or(wear.batchFraction);
+    wear.interval =
+        int(section->optionalInteger("interval", 1, 1'000'000).value_or(wear.interval));
+    wear.realiseInterval =
+        section->optionalInteger("realise_interval", 0).value_or(wear.realiseInterval);
+    if (wear.realiseInterval % wear.interval != 0)
+        section->fail("realise_interval", "expected a multiple of wear.interval");
     wear.abradeWalls = section->optionalBoolean("abrade_walls").value_or(false);
     wear.volumeTolerance =
         section->optionalReal("volume_tolerance", Interval{0, 0.1, false, true}).value_or(0.01);

@@ -58,6 +58,7 @@ public:
         m.time = sim.time() - m_state.startTime;
         m.massLostTotalPercent = m_wear.massLostPercent(sim);
         m.massLostPercent = m.massLostTotalPercent - m_state.lostAtStart;
+        m.massPendingPercent = m_wear.pendingMassPercent(sim);
         return m;
     }
 
@@ -86,7 +87,8 @@ std::vector<std::string> shearColumns() {
             "mass_lost_pct",
             "membrane_stress",
             "time",
-            "mass_lost_total_pct"};
+            "mass_lost_total_pct",
+            "mass_pending_pct"};
 }
 
 std::vector<double> shearRow(const ShearMeasurement& m) {
@@ -104,7 +106,8 @@ std::vector<double> shearRow(const ShearMeasurement& m) {
             m.massLostPercent,
             m.membraneStress,
             m.time,
-            m.massLostTotalPercent};
+            m.massLostTotalPercent,
+            m.massPendingPercent};
 }
 
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
@@ -156,9 +159,10 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
             const Real left = done > 0 ? wall * (test.finalAxialStrain - strain) / done : 0;
             outputs.progress(fmt::format(
                 "[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, I {:.2g}, "
-                "mass lost {:.4f}%, {:.0f} steps/s, about {:.0f} min left",
+                "mass lost {:.4f}%, {:.0f} steps/s, about {} left",
                 test.name, part, 100 * m.axialStrain, m.stressRatio, 100 * m.volumetricStrain,
-                m.inertialNumber, m.massLostPercent, stepsPerSecond, left / 60));
+                m.inertialNumber, m.massLostPercent, stepsPerSecond,
+                left < 120 ? fmt::format("{:.0f} s", left) : fmt::format("{:.0f} min", left / 60)));
         }
     };
     auto stepAndWear = [&] {

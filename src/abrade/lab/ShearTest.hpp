@@ -28,13 +28,15 @@ struct ShearMeasurement {
     Real coordination = 0;     ///< coordinationNumber()
     Real kineticEnergy = 0;    ///< J
     Real inertialNumber = 0;   ///< ε̇ d √(ρ/p)
-    /// Mass worn away since the test began, % of the sample's initial mass (0 without
-    /// abrasion; volume still pending below the batch threshold is not counted).
+    /// Mass worn away since the test began by Archard's law, % of the sample's initial mass
+    /// (0 without abrasion; the part still pending in batches included: massPendingPercent).
     Real massLostPercent = 0;
     Real membraneStress = 0; ///< the membrane's measured mean stress, Pa
     Real time = 0;           ///< simulated time since the test began, s
     /// Mass worn away since the sample was made (isotropic stages included), %.
     Real massLostTotalPercent = 0;
+    /// Of it, the part not yet taken from the particles' geometry (docs/wear.md), %.
+    Real massPendingPercent = 0;
 };
 
 /// The columns of a test's series.csv, in ShearMeasurement's order.

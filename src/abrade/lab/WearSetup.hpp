@@ -12,6 +12,7 @@ inline WearSettings wearSettings(const WearConfig& config, Real coefficient) {
     settings.coefficient = coefficient;
     settings.batchFraction = config.batchFraction;
     settings.interval = config.interval;
+    settings.realiseInterval = config.realiseInterval;
     settings.abradeWalls = config.abradeWalls;
     settings.recession.volumeTolerance = config.volumeTolerance;
     return settings;

@@ -66,6 +66,9 @@ ClumpWear::ClumpWear(const Simulation& sim, const WearSettings& settings, int)
     if (!(settings.batchFraction > 0 && settings.batchFraction <= 1))
         throw std::invalid_argument("wear batch fraction must be in (0, 1]");
     if (settings.interval < 1) throw std::invalid_argument("wear interval must be >= 1");
+    if (settings.realiseInterval < 0 || settings.realiseInterval % settings.interval != 0)
+        throw std::invalid_argument(
+            "wear realise interval must be >= 0 and a multiple of the wear interval");
     const std::size_t spheres = sim.sphereBodies().size(), bodies = sim.bodies().size();
     m_pending.assign(spheres, 0);
     m_wornVolume.assign(spheres, 0);
@@ -84,7 +87,9 @@ bool ClumpWear::isDue(Real pending, Real radius, bool everything) const {
 void ClumpWear::afterStep(Simulation& sim) {
     if (!active()) return;
     if (m_settings.abradeWalls) gatherWallWork(sim);
-    if (sim.stepCount() % m_settings.interval == 0) wearPass(sim, false);
+    if (sim.stepCount() % m_settings.interval != 0) return;
+    const std::int64_t realise = m_settings.realiseInterval;
+    wearPass(sim, realise > 0 && sim.stepCount() % realise == 0);
 }
 
 void ClumpWear::flush(Simulation& sim) {
@@ -242,11 +247,19 @@ void ClumpWear::wearPass(Simulation& sim, bool everything) {
     }
 }
 
+Real ClumpWear::pendingMassPercent(const Simulation& sim) const {
+    const auto bodies = sim.sphereBodies();
+    Real mass = 0;
+    for (std::size_t s = 0; s < m_pending.size(); ++s)
+        if (m_pending[s] != 0) mass += m_pending[s] * densityOf(sim, bodies[s]);
+    return 100 * mass / m_initialTotalMass;
+}
+
 Real ClumpWear::massLostPercent(const Simulation& sim) const {
     Real mass = 0;
     for (Real m : sim.bodies().mass)
         mass += m;
-    return 100 * (m_initialTotalMass - mass) / m_initialTotalMass;
+    return 100 * (m_initialTotalMass - mass) / m_initialTotalMass + pendingMassPercent(sim);
 }
 
 WearTotals ClumpWear::totals() const {

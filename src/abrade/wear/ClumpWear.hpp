@@ -20,10 +20,13 @@ struct WearSettings {
     /// at no cost.
     Real coefficient = 0;
     /// A sphere recedes once its pending volume reaches this fraction of its ball volume
-    /// (4/3 π r³), in (0, 1]. docs/wear.md shows the results do not depend on it at 0.01.
-    Real batchFraction = 0.01;
+    /// (4/3 π r³), in (0, 1] (docs/wear.md, "Batches").
+    Real batchFraction = 0.001;
     /// Steps between two wear passes (each consumes the work done since the last), >= 1.
     int interval = 100;
+    /// Every this many steps a pass realises all pending volume, however small, so that no
+    /// sphere lags its wear for long; 0: only flush() does. >= 0, a multiple of interval.
+    std::int64_t realiseInterval = 100000;
     /// Whether contacts with platens and membrane abrade the particle too (each gives the
     /// sphere its half of k·μ·F_n·S; the wall itself never wears). Off by default, as in the
     /// paper, where only particle–particle contacts abrade.
@@ -63,7 +66,8 @@ public:
 
     /// Called after each step: gathers wall work when walls abrade, and every
     /// settings.interval steps runs a wear pass (consumes the contacts' frictional work,
-    /// recedes the spheres whose pending volume passed the threshold, reshapes their bodies).
+    /// recedes the spheres whose pending volume passed the threshold — all of them every
+    /// settings.realiseInterval steps —, reshapes their bodies).
     void afterStep(Simulation& sim);
     /// Runs a wear pass that realises every pending volume, whatever its size.
     void flush(Simulation& sim);
@@ -74,8 +78,11 @@ public:
     Real initialMass() const { return m_initialTotalMass; }
     /// Initial mass of body b, kg.
     Real initialMass(BodyId b) const { return m_initialMass[std::size_t(b)]; }
-    /// Mass worn away from `sim` so far, % of the initial mass of all bodies.
+    /// Mass worn away from `sim` so far by Archard's law, % of the initial mass of all
+    /// bodies: what the bodies have lost plus what is still pending.
     Real massLostPercent(const Simulation& sim) const;
+    /// The pending part of it, %: worn by Archard's law, not yet taken from the geometry.
+    Real pendingMassPercent(const Simulation& sim) const;
     /// Recession events of body b.
     std::int64_t events(BodyId b) const { return m_bodyEvents[std::size_t(b)]; }
     /// Union volume removed from each sphere's share of its clump so far, m³ (for VTK).

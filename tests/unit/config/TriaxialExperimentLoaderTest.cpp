@@ -154,6 +154,8 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
         {"[sample]", "[wear]\ncoefficients = []\n[sample]", "key 'wear.coefficients'"},
         {"[sample]", "[wear]\nbatch_fraction = 0\n[sample]", "key 'wear.batch_fraction'"},
         {"[sample]", "[wear]\ninterval = 0\n[sample]", "key 'wear.interval'"},
+        {"[sample]", "[wear]\nrealise_interval = 150\n[sample]",
+         "key 'wear.realise_interval': expected a multiple of wear.interval"},
         {"[sample]", "[wear]\nvolume_tolerance = 0.5\n[sample]", "key 'wear.volume_tolerance'"},
         {"[sample]", "[wear]\nk = 1e-8\n[sample]", "key 'wear.k': unknown key"},
         {"directory = \"out/t\"", "directory = \"out/t\"\nvtk_interval = 0",

@@ -58,7 +58,7 @@ WearSettings strongWear(Real batchFraction) {
 }
 
 TEST(WearInShear, MassLostIsDensityTimesTheArchardVolumes) {
-    const WornShear r = shearWithWear(strongWear(0.01));
+    const WornShear r = shearWithWear(strongWear(WearSettings{}.batchFraction));
     const Real density = 2650;
     std::printf("requested %.6g m3, removed %.6g m3, mass lost %.4g%%, events %lld, merges %lld\n",
                 r.totals.requested, r.totals.removed, 100 * r.massLost / r.initialMass,
@@ -79,8 +79,8 @@ TEST(WearInShear, MassLostIsDensityTimesTheArchardVolumes) {
 }
 
 TEST(WearInShear, AFiveTimesSmallerBatchChangesLittle) {
-    const WornShear coarse = shearWithWear(strongWear(0.01));
-    const WornShear fine = shearWithWear(strongWear(0.002));
+    const WornShear coarse = shearWithWear(strongWear(WearSettings{}.batchFraction));
+    const WornShear fine = shearWithWear(strongWear(WearSettings{}.batchFraction / 5));
     std::printf("events %lld / %lld\n", static_cast<long long>(coarse.totals.events),
                 static_cast<long long>(fine.totals.events));
     ASSERT_GT(fine.totals.events, 3 * coarse.totals.events / 2);
@@ -91,7 +91,7 @@ TEST(WearInShear, AFiveTimesSmallerBatchChangesLittle) {
         largestRatioChange =
             std::max(largestRatioChange,
                      std::abs(coarse.rows[i].stressRatio - fine.rows[i].stressRatio));
-    std::printf("mass lost %.5g / %.5g kg (batch 0.01 / 0.002), largest q/p change %.4g\n",
+    std::printf("mass lost %.5g / %.5g kg (default batch / a fifth), largest q/p change %.4g\n",
                 lostCoarse, lostFine, largestRatioChange);
     EXPECT_NEAR(lostCoarse, lostFine, 0.05 * lostFine);
     EXPECT_LT(largestRatioChange, 0.05);

@@ -284,6 +284,30 @@ TEST(ClumpWear, ResultsDoNotDependOnThreadsAndResumeBitForBit) {
     EXPECT_EQ(wearResumed.totals().pending, wearOne.totals().pending);
 }
 
+TEST(ClumpWear, EveryRealiseIntervalNothingIsLeftPending) {
+    SlidingPair pair;
+    WearSettings settings;
+    settings.coefficient = 1e-7;
+    settings.batchFraction = 1; // never due on its own
+    settings.realiseInterval = 1000;
+    ClumpWear wear(pair.sim, settings);
+    std::int64_t realised = 0;
+    for (int i = 0; i < 3000; ++i) {
+        pair.drive();
+        pair.sim.step();
+        wear.afterStep(pair.sim);
+        const WearTotals t = wear.totals();
+        if (pair.sim.stepCount() % 1000 == 0 && t.requested > 0) {
+            EXPECT_EQ(t.pending, 0) << pair.sim.stepCount();
+            EXPECT_GT(t.events, realised);
+            realised = t.events;
+        } else if (pair.sim.stepCount() % 1000 == 999) {
+            EXPECT_GT(t.pending, 0) << pair.sim.stepCount();
+        }
+    }
+    EXPECT_GE(realised, 2);
+}
+
 TEST(ClumpWear, RejectsBadSettings) {
     SlidingPair pair;
     WearSettings s;
@@ -294,5 +318,8 @@ TEST(ClumpWear, RejectsBadSettings) {
     EXPECT_THROW(ClumpWear(pair.sim, s), std::invalid_argument);
     s = WearSettings{};
     s.interval = 0;
+    EXPECT_THROW(ClumpWear(pair.sim, s), std::invalid_argument);
+    s = WearSettings{};
+    s.realiseInterval = 150; // not a multiple of the pass interval
     EXPECT_THROW(ClumpWear(pair.sim, s), std::invalid_argument);
 }
