@@ -24,9 +24,12 @@ find_package(ZLIB REQUIRED)
 # compiler from vectorising the contact loop (docs/performance.md).
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
-# The fuzz build is the parsers and their fuzz targets, nothing else (docs/reliability.md).
+# The fuzz build is the parsers and their fuzz targets, and a fast subset of the unit tests
+# under the same sanitizers (tests/sanitized/), nothing else (docs/reliability.md).
 if(ABRADE_FUZZ)
   add_subdirectory(fuzz)
+  enable_testing()
+  add_subdirectory(tests/sanitized)
   return()
 endif()
 

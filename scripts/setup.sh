@@ -2,7 +2,7 @@
 # Install, with apt-get, whatever abrade needs to build, test and plot that is not
 # already on this Debian machine. Safe to run again: it only installs what is missing.
 # With --fuzz, also what the fuzz preset needs (scripts/fuzz.sh): clang and its libFuzzer
-# and sanitizer runtimes.
+# and sanitizer runtimes, and its OpenMP (the sanitized unit tests, scripts/sanitize.sh).
 set -euo pipefail
 
 packages=(
@@ -12,7 +12,7 @@ packages=(
   python3-matplotlib python3-numpy
 )
 if [ "${1:-}" = "--fuzz" ]; then
-  packages+=(clang libclang-rt-dev)
+  packages+=(clang libclang-rt-dev libomp-dev)
 fi
 
 missing=()

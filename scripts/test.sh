@@ -1,10 +1,29 @@
 #!/usr/bin/env bash
-# Set up (apt-get what is missing), configure, build and run the whole test suite, then fuzz
-# each input parser for 30 s (scripts/fuzz.sh; docs/reliability.md).
+# Set up (apt-get what is missing), configure, build and run the whole test suite; then build
+# the fuzz targets and the sanitized subset of the unit tests (one clang build), and run the
+# sanitized tests on one core while each input parser is fuzzed for 30 s on the other
+# (scripts/sanitize.sh, scripts/fuzz.sh; docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cmake --preset release > /dev/null
 cmake --build --preset release -j "$(nproc)"
 ctest --preset release -j "$(nproc)"
-./scripts/fuzz.sh 30
+
+./scripts/setup.sh --fuzz
+cmake --preset fuzz > /dev/null
+cmake --build --preset fuzz -j "$(nproc)"
+log=build/fuzz/sanitize.log
+./scripts/sanitize.sh --no-build 1 > "$log" 2>&1 &
+sanitize=$!
+fuzz_status=0
+./scripts/fuzz.sh 30 || fuzz_status=$?
+sanitize_status=0
+wait "$sanitize" || sanitize_status=$?
+if [ "$sanitize_status" -eq 0 ]; then
+  grep -E 'tests passed|Total Test time' "$log"
+else
+  cat "$log"
+  echo "sanitize: FAILED (log $log)"
+fi
+[ "$fuzz_status" -eq 0 ] && [ "$sanitize_status" -eq 0 ]

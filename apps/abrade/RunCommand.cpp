@@ -1,6 +1,7 @@
 /// `abrade run EXPERIMENT.toml [--out DIR]`: runs an experiment. The file is loaded and
 /// validated, and the simulation built, before anything is written: bad input leaves no
-/// output behind (exit code 2).
+/// output behind (exit code 2). A numerical fault writes OUT/fault.ckpt and a VTK frame of
+/// the state (exit code 3).
 
 #include "Commands.hpp"
 
@@ -8,6 +9,7 @@
 
 #include "abrade/config/ExperimentFile.hpp"
 #include "abrade/config/ExperimentLoader.hpp"
+#include "abrade/io/FaultFiles.hpp"
 #include "abrade/io/SimulationOutput.hpp"
 #include "abrade/lab/BoxDrop.hpp"
 
@@ -80,18 +82,24 @@ void runExperiment(const RunOptions& o) {
     const Real vtkEvery = config.output.vtkInterval.value_or(0);
     Real nextCsv = 0, nextVtk = 0;
     ProgressLine progress(duration);
-    while (true) {
-        if (sim->time() >= nextCsv) {
-            output.writeSeriesRow(*sim);
-            nextCsv += csvEvery;
+    try {
+        while (true) {
+            if (sim->time() >= nextCsv) {
+                output.writeSeriesRow(*sim);
+                nextCsv += csvEvery;
+            }
+            if (vtkEvery > 0 && sim->time() >= nextVtk) {
+                output.writeFrame(*sim);
+                nextVtk += vtkEvery;
+            }
+            if (sim->time() >= duration) break;
+            sim->step();
+            progress.update(*sim);
         }
-        if (vtkEvery > 0 && sim->time() >= nextVtk) {
-            output.writeFrame(*sim);
-            nextVtk += vtkEvery;
-        }
-        if (sim->time() >= duration) break;
-        sim->step();
-        progress.update(*sim);
+    } catch (const NumericalFault& fault) {
+        CheckpointWriter state;
+        sim->save(state);
+        throwWithFaultFiles(fault, out, state, *sim, WallView{0.5 * size, 1.2 * size.maxCoeff()});
     }
     output.finish();
     progress.update(*sim, true);

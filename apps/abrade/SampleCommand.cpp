@@ -2,7 +2,8 @@
 /// triaxial experiment and writes it to OUT/sample/: sample.ckpt (the checkpoint the triaxial
 /// stages start from), sample.md (the report), grading.csv
 /// (achieved curve and envelope), and a VTK frame of particles and cell walls. The file and
-/// the template are read and checked before anything is written.
+/// the template are read and checked before anything is written. A numerical fault writes
+/// OUT/sample/fault.ckpt and a VTK frame of the state instead (exit code 3).
 
 #include "Commands.hpp"
 
@@ -11,6 +12,8 @@
 #include "abrade/io/SimulationFrame.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
+#include "abrade/lab/StageFault.hpp"
+#include "abrade/lab/TriaxialSequence.hpp"
 
 #include <fmt/core.h>
 
@@ -29,17 +32,22 @@ struct SampleOptions {
 void makeSample(const SampleOptions& o) {
     TriaxialExperimentConfig config = loadTriaxialExperiment(o.experiment);
     if (o.threads > 0) config.run.threads = o.threads;
-    const std::filesystem::path out =
-        (o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir)) / "sample";
-    PreparedSample sample =
-        prepareSample(config, [](const std::string& line) { fmt::print(stderr, "{}\n", line); });
+    const std::filesystem::path base =
+        o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir);
+    const std::filesystem::path out = base / kSampleFolder;
+    PreparedSample sample;
+    try {
+        sample = prepareSample(config,
+                               [](const std::string& line) { fmt::print(stderr, "{}\n", line); });
+    } catch (const StageFault& fault) {
+        throwWithStageFaultFiles(fault, base);
+    }
 
     std::filesystem::create_directories(out);
     saveSampleCheckpoint(out / "sample.ckpt", *sample.sim, sample.cell);
     writeGradingCsv(out / "grading.csv", sample.report.grading);
-    const Real r = sample.cell.radius;
     writeSimulationFrame(*sample.sim, out / "particles.vtu", out / "walls.vtu",
-                         WallView{Vec3(0, 0, 0.5 * sample.report.height), 2.4 * r});
+                         cellWallView(*sample.sim, sample.cell));
     const std::string report = formatSampleReport(sample.report, config.particles.grading.name);
     writeFileAtomically(out / "sample.md", report);
     fmt::print("{}\n[sample] written to {}\n", report, out.string());

@@ -1,11 +1,13 @@
 /// `abrade run TRIAXIAL.toml`: the sample, the isotropic stages (a checkpoint after each),
 /// then the shear tests, each from its stage's checkpoint; with --jobs N, up to N tests run
-/// at once as separate processes of this program (`run FILE --test NAME`).
+/// at once as separate processes of this program (`run FILE --test NAME`). A numerical fault
+/// writes fault.ckpt and a VTK frame in the folder of its stage or test (exit code 3).
 
 #include "TriaxialRun.hpp"
 
 #include "abrade/config/TriaxialExperimentLoader.hpp"
 #include "abrade/core/Error.hpp"
+#include "abrade/lab/StageFault.hpp"
 #include "abrade/lab/TriaxialSequence.hpp"
 
 #include <fmt/format.h>
@@ -44,13 +46,9 @@ pid_t startTest(const TriaxialRunOptions& o, const std::filesystem::path& out, i
     return pid;
 }
 
-} // namespace
-
-void runTriaxial(const TriaxialRunOptions& o) {
-    TriaxialExperimentConfig config = loadTriaxialExperiment(o.experiment);
-    if (o.threads > 0) config.run.threads = o.threads;
-    const std::filesystem::path out =
-        o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir);
+// The sample, the stages and the tests (or the one test of --test).
+void runSequence(const TriaxialRunOptions& o, const TriaxialExperimentConfig& config,
+                 const std::filesystem::path& out) {
     const ServoSettings servo{config.cell.servoRelaxation, config.cell.membraneMaxSpeed,
                               config.cell.platenMaxSpeed};
 
@@ -96,6 +94,21 @@ void runTriaxial(const TriaxialRunOptions& o) {
     if (!failed.empty())
         throw NumericalError(fmt::format("{} shear test(s) failed: {} (see their messages above)",
                                          failed.size(), fmt::join(failed, ", ")));
+}
+
+} // namespace
+
+void runTriaxial(const TriaxialRunOptions& o) {
+    TriaxialExperimentConfig config = loadTriaxialExperiment(o.experiment);
+    if (o.threads > 0) config.run.threads = o.threads;
+    const std::filesystem::path out =
+        o.outDir.empty() ? config.output.directory : std::filesystem::path(o.outDir);
+    try {
+        runSequence(o, config, out);
+    } catch (const StageFault& fault) {
+        // In the process of the test under --jobs too: each writes its own test's folder.
+        throwWithStageFaultFiles(fault, out);
+    }
 }
 
 } // namespace abrade::app

@@ -58,3 +58,28 @@ add_test(NAME cli_triaxial_jobs_and_resume
                  -DINPUT=${ABRADE_CLI_DIR}/good/triaxial-tiny.toml -DOUT=${ABRADE_CLI_OUT}/triaxial
                  -P ${ABRADE_CLI_DIR}/expect_triaxial_resume.cmake)
 set_tests_properties(cli_triaxial_jobs_and_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# Numerical faults (docs/reliability.md): legal inputs that blow up stop with exit code 3, a
+# message naming the body, the quantity, the step (and the stage), fault.ckpt and a VTK frame.
+add_test(NAME cli_fault_runaway_gravity
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DCOMMAND=run
+                 -DINPUT=${ABRADE_CLI_DIR}/fault/runaway_gravity.toml
+                 -DOUT=${ABRADE_CLI_OUT}/fault_gravity
+                 -P ${ABRADE_CLI_DIR}/expect_numerical_fault.cmake)
+add_test(NAME cli_fault_runaway_sample
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> -DCOMMAND=sample
+                 -DINPUT=${ABRADE_CLI_DIR}/fault/runaway_sample.toml
+                 -DOUT=${ABRADE_CLI_OUT}/fault_sample -DFOLDER=sample -DRESUME=ON
+                 -P ${ABRADE_CLI_DIR}/expect_numerical_fault.cmake)
+
+# SIGKILL at six points of the tiny triaxial sequence (one inside a checkpoint write), resumed
+# after each: every checkpoint and series is the same byte for byte as without the kills.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli_triaxial_sigkill_resume
+           COMMAND ${Python3_EXECUTABLE} ${ABRADE_CLI_DIR}/expect_kill_resume.py
+                   $<TARGET_FILE:abrade> ${ABRADE_CLI_DIR}/good/triaxial-tiny.toml
+                   ${ABRADE_CLI_OUT}/sigkill)
+  set_tests_properties(cli_triaxial_sigkill_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
+                                                              TIMEOUT 600)
+endif()

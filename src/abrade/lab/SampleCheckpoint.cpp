@@ -13,8 +13,7 @@ constexpr std::string_view kCellSection = "lab.cell";
 
 } // namespace
 
-void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell) {
+CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -24,7 +23,12 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
     s.write(cell.around);
     s.write(cell.rows);
     s.write(cell.radius);
-    writer.write(path);
+    return writer;
+}
+
+void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
+                          const TriaxialCell& cell) {
+    sampleCheckpoint(sim, cell).write(path);
 }
 
 PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads) {

@@ -2,11 +2,15 @@
 /// A prepared sample on disk: the engine's checkpoint sections plus a "cell" section with
 /// the ids and dimensions of the triaxial cell (docs/checkpoint-format.md).
 
+#include "abrade/io/CheckpointWriter.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 
 #include <filesystem>
 
 namespace abrade {
+
+/// The checkpoint of a simulation and its cell, assembled in memory.
+CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell);
 
 /// Writes the simulation and the cell of `sample` to `path` atomically.
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,

@@ -4,6 +4,7 @@
 #include "abrade/io/ClumpTemplateFile.hpp"
 #include "abrade/lab/DepositionPacking.hpp"
 #include "abrade/lab/MaterialConversion.hpp"
+#include "abrade/lab/StageFault.hpp"
 #include "abrade/shape/ParticleShape.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
 
@@ -31,55 +32,66 @@ constexpr auto kProgressEvery = std::chrono::seconds(5);
 /// Runs a settling phase and reports progress; each phase has its own name in messages.
 class PhaseRunner {
 public:
-    PhaseRunner(Simulation& sim, const TriaxialCell& cell, const ProgressSink& progress)
-        : m_sim(sim), m_cell(cell), m_progress(progress) {}
+    PhaseRunner(PreparedSample& sample, const ProgressSink& progress)
+        : m_sample(sample), m_sim(*sample.sim), m_cell(sample.cell), m_progress(progress) {}
 
     /// Steps until every clump is at rest under gravity: its unbalanced force below
     /// `restRatio` × its weight. (The mean ratio to the mean contact force is not enough: a
     /// seated platen loads the contacts so much that a clump still falling hardly counts.)
     /// NumericalError after `maxTime` of simulated time.
     void settle(const std::string& phase, Real restRatio, Real maxTime) {
-        const Real end = m_sim.time() + maxTime;
-        while (true) {
-            m_sim.run(kCheckInterval);
-            const Real ratio = largestUnbalancedOverWeight(m_sim);
-            report(phase);
-            if (ratio < restRatio) return;
-            if (m_sim.time() > end)
-                throw NumericalError(fmt::format(
-                    "sample preparation, {}: the sample did not come to rest within {:.3g} s of "
-                    "simulated time (largest unbalanced force {:.3g} of a clump's weight, "
-                    "expected < {:.3g}); raise sample.max_settle_time or sample.rest_ratio",
-                    phase, maxTime, ratio, restRatio));
-        }
+        inPhase(phase, [&] {
+            const Real end = m_sim.time() + maxTime;
+            while (true) {
+                m_sim.run(kCheckInterval);
+                const Real ratio = largestUnbalancedOverWeight(m_sim);
+                report(phase);
+                if (ratio < restRatio) return;
+                if (m_sim.time() > end)
+                    throw NumericalError(fmt::format(
+                        "sample preparation, {}: the sample did not come to rest within {:.3g} s "
+                        "of simulated time (largest unbalanced force {:.3g} of a clump's weight, "
+                        "expected < {:.3g}); raise sample.max_settle_time or sample.rest_ratio",
+                        phase, maxTime, ratio, restRatio));
+            }
+        });
     }
 
     /// Lowers the top platen onto the sample, then on until the sample is `height` tall or
     /// the platen carries `seatingStress`; it approaches at kApproachFactor × speed until it
     /// first touches, so a sample already shorter than `height` is still seated.
     void compact(Real height, Real speed, Real seatingStress, Real maxTime) {
-        const Real end = m_sim.time() + maxTime;
-        bool touching = false;
-        setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
-        while (true) {
-            m_sim.run(kCheckInterval / 10);
-            const Real stress = platenStresses(m_sim, m_cell).second;
-            if (!touching && stress > 0) {
-                touching = true;
-                setCellMotion(m_sim, m_cell, -speed, {});
+        inPhase("compaction", [&] {
+            const Real end = m_sim.time() + maxTime;
+            bool touching = false;
+            setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
+            while (true) {
+                m_sim.run(kCheckInterval / 10);
+                const Real stress = platenStresses(m_sim, m_cell).second;
+                if (!touching && stress > 0) {
+                    touching = true;
+                    setCellMotion(m_sim, m_cell, -speed, {});
+                }
+                if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress))
+                    break;
+                report("compaction");
+                if (m_sim.time() > end)
+                    throw NumericalError(fmt::format(
+                        "sample preparation, compaction: the top platen did not reach the height "
+                        "{:.4g} m or the seating stress {:.4g} Pa within {:.3g} s (height "
+                        "{:.4g} m)",
+                        height, seatingStress, maxTime, cellHeight(m_sim, m_cell)));
             }
-            if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress)) break;
-            report("compaction");
-            if (m_sim.time() > end)
-                throw NumericalError(fmt::format(
-                    "sample preparation, compaction: the top platen did not reach the height "
-                    "{:.4g} m or the seating stress {:.4g} Pa within {:.3g} s (height {:.4g} m)",
-                    height, seatingStress, maxTime, cellHeight(m_sim, m_cell)));
-        }
-        setCellMotion(m_sim, m_cell, 0, {});
+            setCellMotion(m_sim, m_cell, 0, {});
+        });
     }
 
 private:
+    // A NumericalFault in a phase names it and keeps the sample for the diagnostic files.
+    template <class Work> void inPhase(const std::string& phase, const Work& work) {
+        runStage("sample preparation, " + phase, std::string(kSampleFolder), m_sample, work);
+    }
+
     // The stats cost a pass over bodies and contacts: taken only when a line is printed.
     void report(const std::string& phase) {
         const auto now = Clock::now();
@@ -93,6 +105,7 @@ private:
                                cellHeight(m_sim, m_cell), platenStresses(m_sim, m_cell).second));
     }
 
+    PreparedSample& m_sample;
     Simulation& m_sim;
     const TriaxialCell& m_cell;
     const ProgressSink& m_progress;
@@ -197,7 +210,7 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     progress(fmt::format("[sample] {} spheres, time step {:.3g} s, deposited height {:.4f} m",
                          sim.spheres().size(), sim.timeStep(), report.depositedHeight));
 
-    PhaseRunner phases(sim, result.cell, progress);
+    PhaseRunner phases(result, progress);
     const Real friction = config.materials[particles.material].friction;
     sim.setGravity(Vec3(0, 0, -sample.gravity));
     // Undamped gravity keeps a resting clump chattering at ±α·mg, so the sample would never

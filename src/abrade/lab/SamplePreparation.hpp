@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 
 namespace abrade {
 
@@ -51,6 +52,9 @@ struct PreparedSample {
     SampleReport report;
 };
 
+/// The folder of the sample's files inside an experiment's output folder.
+inline constexpr std::string_view kSampleFolder = "sample";
+
 /// Receives one line of progress text at a time (for stderr or a log).
 using ProgressSink = std::function<void(const std::string&)>;
 
@@ -64,7 +68,8 @@ SimulationSettings runSettings(const RunConfig& run);
 /// `sample.platenSpeed` until the sample is `sample.height` tall or the platen carries
 /// `sample.seatingStress`, restores the particles' friction, switches gravity off and lets
 /// the sample come to rest. Throws InputError for a bad template or grading, NumericalError
-/// if a phase does not reach rest within `sample.maxSettleTime`.
+/// if a phase does not reach rest within `sample.maxSettleTime`, and a StageFault naming the
+/// phase, with the sample, for a NumericalFault (lab/StageFault.hpp).
 PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress);
 
 /// The largest |net force| / weight of a free body (gravity must be on): 0 when every clump

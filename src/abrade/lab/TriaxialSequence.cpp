@@ -6,6 +6,7 @@
 #include "abrade/lab/IsotropicCompression.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/ShearTest.hpp"
+#include "abrade/lab/StageFault.hpp"
 
 #include <fmt/format.h>
 
@@ -20,13 +21,17 @@ int threadsOf(const RunConfig& run) {
 void writeFrame(Simulation& sim, const TriaxialCell& cell, const std::filesystem::path& folder) {
     std::filesystem::create_directories(folder);
     writeSimulationFrame(sim, folder / "particles.vtu", folder / "walls.vtu",
-                         WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius});
+                         cellWallView(sim, cell));
 }
 
 } // namespace
 
+WallView cellWallView(const Simulation& sim, const TriaxialCell& cell) {
+    return WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius};
+}
+
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out) {
-    return out / "sample" / "sample.ckpt";
+    return out / kSampleFolder / "sample.ckpt";
 }
 
 std::filesystem::path stageCheckpointPath(const std::filesystem::path& out,
@@ -46,10 +51,10 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const std::files
         sample = prepareSample(config, progress);
         std::filesystem::create_directories(sampleFile.parent_path());
         saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
-        writeGradingCsv(out / "sample" / "grading.csv", sample.report.grading);
-        writeFileAtomically(out / "sample" / "sample.md",
+        writeGradingCsv(out / kSampleFolder / "grading.csv", sample.report.grading);
+        writeFileAtomically(out / kSampleFolder / "sample.md",
                             formatSampleReport(sample.report, config.particles.grading.name));
-        if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / "sample");
+        if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / kSampleFolder);
     }
     for (const IsotropicStageConfig& stage : config.stages) {
         const std::filesystem::path file = stageCheckpointPath(out, stage);
@@ -59,7 +64,9 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const std::files
             continue;
         }
         const IsotropicResult r =
-            compressIsotropically(*sample.sim, sample.cell, stage, servo, progress);
+            runStage(fmt::format("stage '{}'", stage.name), stage.name, sample, [&] {
+                return compressIsotropically(*sample.sim, sample.cell, stage, servo, progress);
+            });
         saveSampleCheckpoint(file, *sample.sim, sample.cell);
         progress(fmt::format("[{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
                              "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa",
@@ -80,9 +87,11 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, std::siz
     const std::filesystem::path folder = out / test.name;
     std::filesystem::create_directories(folder);
     CsvSeries series(folder / "series.csv", shearColumns());
-    runShearTest(
-        *sample.sim, sample.cell, test, stage.pressure, servo,
-        [&](const ShearMeasurement& m) { series.addRow(shearRow(m)); }, progress);
+    runStage(fmt::format("test '{}'", test.name), test.name, sample, [&] {
+        runShearTest(
+            *sample.sim, sample.cell, test, stage.pressure, servo,
+            [&](const ShearMeasurement& m) { series.addRow(shearRow(m)); }, progress);
+    });
     series.finish();
     if (config.output.vtk) writeFrame(*sample.sim, sample.cell, folder);
 }

@@ -4,7 +4,9 @@
 #include "abrade/integrate/FreeRotation.hpp"
 #include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
+#include "abrade/sim/StateCheck.hpp"
 
+#include <atomic>
 #include <cmath>
 
 namespace abrade {
@@ -31,63 +33,73 @@ inline Quat rotatedBy(const Quat& q, const Vec3& omega, Real dt) {
 
 } // namespace
 
-void Simulation::integrateBodies() {
+bool Simulation::integrateBodies() {
     const Real dt = m_dt, alpha = m_settings.damping;
     const Vec3 freeGravity = m_settings.dampGravity ? Vec3::Zero() : m_settings.gravity;
     const Vec3 dampedGravity = m_settings.dampGravity ? m_settings.gravity : Vec3::Zero();
+    const Real maxTravel = m_settings.maxStepTravel;
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
+    // Each body is screened for the state check as soon as it is integrated, while its values
+    // are at hand (a pass of its own cost 5-7% of a step of 27,000 spheres). Only ever set.
+    std::atomic<bool> failed = false;
     parallelFor(m_settings.threads, n, [&](std::int64_t i) {
         const bool lone = b.isLoneSphere[i];
         switch (b.motion[i]) {
         case Motion::Fixed:
-            return;
+            break;
         case Motion::Prescribed:
             b.position[i] += b.velocity[i] * dt;
             if (lone)
                 placeMembers(i);
             else
                 b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
-            return;
-        case Motion::Free:
+            break;
+        case Motion::Free: {
+            // Translation: by default gravity is added after damping, so it is not damped and
+            // a free fall is exact; with dampGravity it is part of the damped unbalanced force,
+            // so a body resting under gravity has no damping force left to chatter
+            // (docs/engine.md).
+            const Real invMass = b.inverseMass[i];
+            Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * dampedGravity;
+            dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
+            b.velocity[i] += (force * invMass + freeGravity) * dt;
+            b.position[i] += b.velocity[i] * dt;
+
+            Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];
+            if (lone) {
+                // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
+                const Real invInertia = b.inverseInertia[i][0];
+                dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
+                b.angularVelocity[i] += torque * (dt * invInertia);
+                placeMembers(i); // a lone sphere is its own member: place it while it is hot
+                break;
+            }
+            Quat& q = b.orientation[i];
+            const Vec3& inverseInertia = b.inverseInertia[i];
+            if (torque.squaredNorm() != 0) {
+                const Vec3 angularAcceleration =
+                    q * Vec3((q.conjugate() * torque).cwiseProduct(inverseInertia));
+                dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
+                // Kick the world angular momentum by the full step...
+                b.angularMomentum[i] += torque * dt;
+            }
+            // ...then drift the free rotor (the identity for a body without angular momentum).
+            if (b.angularMomentum[i].squaredNorm() != 0) {
+                const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
+                b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
+            }
             break;
         }
-        // Translation: by default gravity is added after damping, so it is not damped and a
-        // free fall is exact; with dampGravity it is part of the damped unbalanced force, so a
-        // body resting under gravity has no damping force left to chatter (docs/engine.md).
-        const Real invMass = b.inverseMass[i];
-        Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * dampedGravity;
-        dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
-        b.velocity[i] += (force * invMass + freeGravity) * dt;
-        b.position[i] += b.velocity[i] * dt;
-
-        Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];
-        if (lone) {
-            // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
-            const Real invInertia = b.inverseInertia[i][0];
-            dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
-            b.angularVelocity[i] += torque * (dt * invInertia);
-            placeMembers(i); // a lone sphere is its own member: place it while it is hot
-            return;
         }
-        Quat& q = b.orientation[i];
-        const Vec3& inverseInertia = b.inverseInertia[i];
-        if (torque.squaredNorm() != 0) {
-            const Vec3 angularAcceleration =
-                q * Vec3((q.conjugate() * torque).cwiseProduct(inverseInertia));
-            dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
-            // Kick the world angular momentum by the full step...
-            b.angularMomentum[i] += torque * dt;
-        }
-        // ...then drift the free rotor (the identity for a body without angular momentum).
-        if (b.angularMomentum[i].squaredNorm() == 0) return;
-        const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
-        b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
+        if (mayHaveFault(b, std::size_t(i), dt, maxTravel))
+            failed.store(true, std::memory_order_relaxed);
     });
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
     }
+    return failed.load(std::memory_order_relaxed);
 }
 
 void Simulation::placeMembers(std::int64_t i) {

@@ -1,6 +1,7 @@
 #include "abrade/sim/Simulation.hpp"
 
 #include "abrade/law/RayleighTimeStep.hpp"
+#include "abrade/sim/StateCheck.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@ Simulation::Simulation(const SimulationSettings& settings) : m_settings(settings
     if (!(settings.damping >= 0 && settings.damping < 1))
         throw std::invalid_argument("damping must lie in [0, 1)");
     if (settings.threads < 1) throw std::invalid_argument("threads must be >= 1");
+    if (!(settings.maxStepTravel > 0)) throw std::invalid_argument("maxStepTravel must be > 0");
 }
 
 MaterialId Simulation::addMaterial(const Material& material) {
@@ -234,12 +236,14 @@ void Simulation::step() {
     if (!m_prepared) prepare();
     computeContactForces();
     reduceForces();
-    integrateBodies();
+    const bool bodiesFailed = integrateBodies();
     moveMeshWalls();
     updateMemberSpheres();
     rebuildContactsIfNeeded();
     m_time += m_dt;
     ++m_stepCount;
+    checkState(m_bodies, bodiesFailed, m_meshes, m_settings.maxStepTravel,
+               StepClock{m_dt, m_stepCount, m_time});
     if (!m_settings.fixedTimeStep && m_stepCount % m_settings.timeStepRecheckInterval == 0)
         updateTimeStep();
 }

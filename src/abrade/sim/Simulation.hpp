@@ -133,7 +133,8 @@ private:
     // The stages of one step, in order.
     void computeContactForces();
     void reduceForces();
-    void integrateBodies();
+    /// Returns whether a body failed the state check (sim/StateCheck.hpp).
+    bool integrateBodies();
     void updateMemberSpheres();
     void rebuildContactsIfNeeded();
 

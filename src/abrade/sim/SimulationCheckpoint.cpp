@@ -29,12 +29,12 @@ static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore
 static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
 static_assert(sizeof(MeshContactList) == 8 * sizeof(std::vector<Real>), "MeshContactList changed");
 #if defined(__GLIBCXX__) && defined(__x86_64__)
-static_assert(sizeof(SimulationSettings) == 80, "SimulationSettings changed");
+static_assert(sizeof(SimulationSettings) == 88, "SimulationSettings changed");
 static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1736, "Simulation changed");
+static_assert(sizeof(Simulation) == 1744, "Simulation changed");
 #endif
 
 namespace {
@@ -65,7 +65,8 @@ constexpr std::size_t kPlaneBytes = 4 * sizeof(Vec3) + 4 + 8;
 constexpr std::size_t kMeshBytes = 5 * 8 + 4 + sizeof(Vec3) + 8;
 
 template <class A, class S> void settingsFields(A& a, S& s) {
-    // Not threads: results do not depend on it, and restore() takes it as an argument.
+    // Not threads: results do not depend on it, and restore() takes it as an argument. Not
+    // maxStepTravel: a limit of the state check, not state (a restored run has the default).
     a(s.gravity);
     a(s.damping);
     a(s.dampGravity);

@@ -21,6 +21,10 @@ struct SimulationSettings {
     Real safetyFactor = 0.2;           ///< fraction of the critical step used when automatic
     int timeStepRecheckInterval = 100; ///< steps between re-estimates of the critical step
     int threads = 1;                   ///< OpenMP threads; results do not depend on it
+    /// A free body whose centroid moves more than this fraction of its bounding radius in one
+    /// step (|v|·Δt > f·R), or whose surface turns as far (|ω|·Δt·R > f·R), stops the run with
+    /// a NumericalFault, as does a NaN or an infinity in the state (sim/StateCheck.hpp). > 0.
+    Real maxStepTravel = 0.05;
 };
 
 /// Whole-simulation figures of the current state (the CSV time series).

@@ -1,0 +1,209 @@
+#!/usr/bin/env python3
+"""Kills a triaxial run with SIGKILL at several points, resumes it with --resume after each
+kill until it completes, and checks that every checkpoint and series.csv is the same, byte
+for byte, as those of an uninterrupted run (docs/reliability.md).
+
+    expect_kill_resume.py ABRADE INPUT.toml OUT
+
+The kill points come from the run's own files and messages, not from a clock, so the test
+does the same on a slow machine: during sample preparation, during the first isotropic
+stage, inside the atomic write of its checkpoint (on the creation of the temporary file,
+seen through inotify), during the second stage, during the first and during the second
+shear test. A kill inside the write must leave no file that --resume takes: the stage's
+checkpoint is absent (the temporary is left, under another name) or complete.
+"""
+
+import ctypes
+import os
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+IN_CREATE = 0x100
+TIMEOUT = 120  # seconds for one run of the tiny sequence, on a loaded machine
+
+
+def fail(message):
+    print(f"FAIL: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+class Run:
+    """One `abrade run` process whose stderr is collected as it comes."""
+
+    def __init__(self, abrade, input_file, out, resume):
+        args = [abrade, "run", input_file, "--out", out] + (["--resume"] if resume else [])
+        self.process = subprocess.Popen(args, stderr=subprocess.PIPE, text=True)
+        self.lines = []
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+
+    def _read(self):
+        for line in self.process.stderr:
+            self.lines.append(line)
+
+    def text(self):
+        return "".join(self.lines)
+
+    def kill_when(self, condition, what):
+        """SIGKILL as soon as condition() holds (polled every 5 ms)."""
+        deadline = time.monotonic() + TIMEOUT
+        while not condition():
+            if self.process.poll() is not None:
+                fail(f"the run ended (code {self.process.returncode}) before {what}:\n"
+                     + self.text())
+            if time.monotonic() > deadline:
+                self.process.kill()
+                fail(f"timed out waiting for {what}")
+            time.sleep(0.005)
+        self.kill(what)
+
+    def kill_on_create(self, folder, prefix, what):
+        """SIGKILL on the creation of a file named prefix* in folder (inotify: no polling
+        delay, so the kill lands while the file is being written)."""
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        fd = libc.inotify_init1(os.O_NONBLOCK)
+        if fd < 0 or libc.inotify_add_watch(fd, folder.encode(), IN_CREATE) < 0:
+            fail(f"inotify on {folder}: errno {ctypes.get_errno()}")
+        deadline = time.monotonic() + TIMEOUT
+        try:
+            while True:
+                if self.process.poll() is not None:
+                    fail(f"the run ended before {what}:\n" + self.text())
+                if time.monotonic() > deadline:
+                    self.process.kill()
+                    fail(f"timed out waiting for {what}")
+                ready, _, _ = select.select([fd], [], [], 0.05)
+                if not ready:
+                    continue
+                data = os.read(fd, 65536)
+                offset = 0
+                while offset < len(data):
+                    length = int.from_bytes(data[offset + 12:offset + 16], "little")
+                    name = data[offset + 16:offset + 16 + length].rstrip(b"\0").decode()
+                    offset += 16 + length
+                    if name.startswith(prefix):
+                        self.kill(what)
+                        return name
+        finally:
+            os.close(fd)
+
+    def kill(self, what):
+        os.kill(self.process.pid, signal.SIGKILL)
+        self.process.wait()
+        self.reader.join()
+        print(f"killed {what}")
+
+    def finish(self, what):
+        try:
+            self.process.wait(timeout=TIMEOUT)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            fail(f"{what} timed out")
+        self.reader.join()
+        if self.process.returncode != 0:
+            fail(f"{what} failed ({self.process.returncode}):\n" + self.text())
+        return self.text()
+
+
+def results(out):
+    """Every checkpoint and series of a finished run, by relative path."""
+    files = {}
+    for root, _, names in os.walk(out):
+        for name in names:
+            if name.endswith(".ckpt") or name == "series.csv":
+                path = os.path.join(root, name)
+                with open(path, "rb") as f:
+                    files[os.path.relpath(path, out)] = f.read()
+    return files
+
+
+def main():
+    abrade, input_file, out = sys.argv[1:4]
+    reference_out, out = os.path.join(out, "reference"), os.path.join(out, "killed")
+    shutil.rmtree(reference_out, ignore_errors=True)
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+
+    started = time.monotonic()
+    Run(abrade, input_file, reference_out, False).finish("the uninterrupted run")
+    reference = results(reference_out)
+    print(f"uninterrupted run: {time.monotonic() - started:.1f} s, {len(reference)} files")
+    for name in ("sample/sample.ckpt", "iso5.ckpt", "iso10.ckpt", "shear5/series.csv",
+                 "shear10/series.csv"):
+        if name not in reference:
+            fail(f"the uninterrupted run wrote no {name}")
+
+    def exists(name):
+        return lambda: os.path.exists(os.path.join(out, name))
+
+    def resumed(run, stages, fresh):
+        """The run took the checkpoints of `stages` and made `fresh` again."""
+        for stage in stages:
+            if f"[{stage}] resumed from" not in run.text():
+                fail(f"the run did not resume from {stage}'s checkpoint:\n" + run.text())
+        for stage in fresh:
+            if f"[{stage}] resumed from" in run.text():
+                fail(f"the run resumed {stage}, which the kill had stopped:\n" + run.text())
+
+    # 1. While the sample is being made (its clumps are in the cell and stepping).
+    run = Run(abrade, input_file, out, False)
+    run.kill_when(lambda: "spheres, time step" in run.text(), "during sample preparation")
+    if os.path.exists(os.path.join(out, "sample", "sample.ckpt")):
+        fail("sample.ckpt exists after a kill during sample preparation")
+    # 2. During the first isotropic stage.
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("sample/sample.ckpt"), "during stage iso5")
+    resumed(run, [], ["sample"])
+    # 3. Inside the write of iso5.ckpt.
+    run = Run(abrade, input_file, out, True)
+    temporary = run.kill_on_create(out, "iso5.ckpt.tmp", "while iso5.ckpt was being written")
+    resumed(run, ["sample"], [])
+    final = os.path.join(out, "iso5.ckpt")
+    if os.path.exists(final):
+        # The write finished before the kill arrived: then the file must be the whole one.
+        with open(final, "rb") as f:
+            if f.read() != reference["iso5.ckpt"]:
+                fail("iso5.ckpt exists after the kill but is not the complete checkpoint")
+        print("note: the write of iso5.ckpt completed before the kill landed")
+    else:
+        left = os.path.join(out, temporary)
+        size = os.path.getsize(left) if os.path.exists(left) else 0
+        print(f"iso5.ckpt absent; the kill left {temporary} ({size} of "
+              f"{len(reference['iso5.ckpt'])} bytes), which --resume does not take")
+    # 4. During the second isotropic stage.
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("iso5.ckpt"), "during stage iso10")
+    resumed(run, ["sample"], ["iso5"])
+    # 5. During the first shear test (its series half written).
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("shear5/series.csv.partial"), "during shear test shear5")
+    resumed(run, ["iso5"], ["iso10"])
+    # 6. During the second shear test.
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("shear5/series.csv"), "during shear test shear10")
+    resumed(run, ["iso5", "iso10"], [])
+    if not os.path.exists(os.path.join(out, "shear10", "series.csv.partial")) and \
+            os.path.exists(os.path.join(out, "shear10", "series.csv")):
+        fail("shear10/series.csv is complete after a kill during shear10")
+    # Then to the end: only shear10 is left to run.
+    last = Run(abrade, input_file, out, True)
+    last.finish("the last resumed run")
+    resumed(last, ["iso5", "iso10"], [])
+
+    resumed = results(out)
+    if sorted(resumed) != sorted(reference):
+        fail(f"files differ: {sorted(resumed)} against {sorted(reference)}")
+    for name, content in reference.items():
+        if resumed[name] != content:
+            fail(f"{name} differs from the uninterrupted run's")
+    print(f"all {len(reference)} files the same byte for byte after 6 kills; "
+          f"{time.monotonic() - started:.1f} s in all")
+
+
+if __name__ == "__main__":
+    main()

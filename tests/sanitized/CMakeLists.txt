@@ -1,0 +1,83 @@
+# A fast subset of the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer, built
+# with clang in the fuzz build beside the fuzz targets (scripts/sanitize.sh; CI runs it while
+# the fuzzers run, docs/reliability.md): the parsers, the checkpoints, the contact kernels, the
+# wear geometry and the state check. The parsers' objects are the fuzz targets' own
+# (abrade_parsers, ASan + UBSan already); the engine sources they need are compiled here
+# with the same sanitizers, without the fuzzer's coverage. Every test is labelled `sanitize`.
+# scripts/sanitize.sh sets ASAN_OPTIONS, UBSAN_OPTIONS and OMP_WAIT_POLICY for the run.
+find_package(GTest REQUIRED)
+find_package(OpenMP REQUIRED)
+include(GoogleTest)
+
+set(ABRADE_SRC ${PROJECT_SOURCE_DIR}/src/abrade)
+add_library(abrade_sanitized_engine STATIC
+  ${ABRADE_SRC}/contact/BodyGrid.cpp
+  ${ABRADE_SRC}/contact/ClosestPointOnTriangle.cpp
+  ${ABRADE_SRC}/contact/ContactSet.cpp
+  ${ABRADE_SRC}/contact/ForcePartitions.cpp
+  ${ABRADE_SRC}/contact/MeshContactList.cpp
+  ${ABRADE_SRC}/contact/SphereMeshContacts.cpp
+  ${ABRADE_SRC}/contact/TriangleGrid.cpp
+  ${ABRADE_SRC}/core/Error.cpp
+  ${ABRADE_SRC}/io/CheckpointFormat.cpp
+  ${ABRADE_SRC}/io/CheckpointReader.cpp
+  ${ABRADE_SRC}/io/CheckpointWriter.cpp
+  ${ABRADE_SRC}/law/Material.cpp
+  ${ABRADE_SRC}/shape/ClumpTemplate.cpp
+  ${ABRADE_SRC}/shape/CylinderMesh.cpp
+  ${ABRADE_SRC}/sim/BuildStage.cpp
+  ${ABRADE_SRC}/sim/ContactStage.cpp
+  ${ABRADE_SRC}/sim/MeshWallStage.cpp
+  ${ABRADE_SRC}/sim/MotionStage.cpp
+  ${ABRADE_SRC}/sim/Simulation.cpp
+  ${ABRADE_SRC}/sim/SimulationCheckpoint.cpp
+  ${ABRADE_SRC}/sim/StateCheck.cpp
+  ${ABRADE_SRC}/wear/ExposedShell.cpp
+  ${ABRADE_SRC}/wear/RemovedRegion.cpp
+  ${ABRADE_SRC}/wear/SphereRecession.cpp)
+target_include_directories(abrade_sanitized_engine PUBLIC ${ABRADE_SRC}/..)
+target_link_libraries(abrade_sanitized_engine PUBLIC Eigen3::Eigen fmt::fmt ZLIB::ZLIB
+                                                     OpenMP::OpenMP_CXX)
+target_compile_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
+target_link_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
+target_precompile_headers(abrade_sanitized_engine PRIVATE <Eigen/Core> <Eigen/Geometry>
+                                                          <fmt/format.h> <algorithm> <vector>)
+
+set(ABRADE_UNIT ${PROJECT_SOURCE_DIR}/tests/unit)
+add_executable(abrade_sanitized_tests
+  ${ABRADE_UNIT}/config/ExperimentFilesTest.cpp
+  ${ABRADE_UNIT}/config/ExperimentLoaderTest.cpp
+  ${ABRADE_UNIT}/config/TomlCharactersTest.cpp
+  ${ABRADE_UNIT}/config/TriaxialExperimentLoaderTest.cpp
+  ${ABRADE_UNIT}/contact/ClosestPointOnTriangleTest.cpp
+  ${ABRADE_UNIT}/contact/ContactSetTest.cpp
+  ${ABRADE_UNIT}/contact/MeshContactListTest.cpp
+  ${ABRADE_UNIT}/contact/MeshFixtures.cpp
+  ${ABRADE_UNIT}/contact/SphereMeshContactsFlatTest.cpp
+  ${ABRADE_UNIT}/contact/SphereMeshContactsShapeTest.cpp
+  ${ABRADE_UNIT}/contact/TriangleGridTest.cpp
+  ${ABRADE_UNIT}/io/AtomicFileTest.cpp
+  ${ABRADE_UNIT}/io/BenchStateTest.cpp
+  ${ABRADE_UNIT}/io/CheckpointFileTest.cpp
+  ${ABRADE_UNIT}/io/CheckpointTestSupport.cpp
+  ${ABRADE_UNIT}/io/ClumpTemplateFileTest.cpp
+  ${ABRADE_UNIT}/io/IoTestSupport.cpp
+  ${ABRADE_UNIT}/io/LineReaderTest.cpp
+  ${ABRADE_UNIT}/io/StlReaderTest.cpp
+  ${ABRADE_UNIT}/shape/SolidFixtures.cpp
+  ${ABRADE_UNIT}/sim/SimulationCheckpointTest.cpp
+  ${ABRADE_UNIT}/sim/StateCheckTest.cpp
+  ${ABRADE_UNIT}/wear/RemovedRegionTest.cpp
+  ${ABRADE_UNIT}/wear/SphereRecessionTest.cpp)
+target_link_libraries(abrade_sanitized_tests PRIVATE abrade_sanitized_engine abrade_parsers
+                                                     GTest::gtest GTest::gtest_main)
+target_include_directories(abrade_sanitized_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(abrade_sanitized_tests PRIVATE
+    ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+    ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(abrade_sanitized_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
+                                                         <Eigen/Geometry> <fmt/format.h>)
+
+enable_testing()
+gtest_discover_tests(abrade_sanitized_tests TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS sanitize TIMEOUT 300)
