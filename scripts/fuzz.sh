@@ -15,7 +15,9 @@ only=("$@")
 
 ./scripts/setup.sh --fuzz
 cmake --preset fuzz > /dev/null
-cmake --build --preset fuzz -j "$(nproc)"
+# Only the fuzz targets: the sanitized unit tests in the same build are scripts/sanitize.sh's.
+cmake --build --preset fuzz -j "$(nproc)" --target FuzzExperiment FuzzStl FuzzClumpTemplate \
+  FuzzBenchState
 
 # target name, fuzz binary, dictionary
 targets=(

@@ -10,6 +10,11 @@ cmake --preset release > /dev/null
 cmake --build --preset release -j "$(nproc)"
 ctest --preset release -j "$(nproc)"
 
+# ABRADE_SANITIZE=0 leaves the sanitized tests out (their build adds about 2 minutes).
+if [ "${ABRADE_SANITIZE:-1}" = "0" ]; then
+  ./scripts/fuzz.sh 30
+  exit
+fi
 ./scripts/setup.sh --fuzz
 cmake --preset fuzz > /dev/null
 cmake --build --preset fuzz -j "$(nproc)"

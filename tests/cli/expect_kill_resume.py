@@ -8,9 +8,11 @@ for byte, as those of an uninterrupted run (docs/reliability.md).
 The kill points come from the run's own files and messages, not from a clock, so the test
 does the same on a slow machine: during sample preparation, during the first isotropic
 stage, inside the atomic write of its checkpoint (on the creation of the temporary file,
-seen through inotify), during the second stage, during the first and during the second
-shear test. A kill inside the write must leave no file that --resume takes: the stage's
-checkpoint is absent (the temporary is left, under another name) or complete.
+seen through inotify), during the second stage, inside the write of its checkpoint after
+the bytes went to the temporary (on its first modification) and before the rename, during
+the first and during the second shear test. A kill inside a write must leave no file that
+--resume takes: the stage's checkpoint is absent (the temporary is left, under another name)
+or complete.
 """
 
 import ctypes
@@ -23,6 +25,7 @@ import sys
 import threading
 import time
 
+IN_MODIFY = 0x2
 IN_CREATE = 0x100
 TIMEOUT = 120  # seconds for one run of the tiny sequence, on a loaded machine
 
@@ -62,12 +65,12 @@ class Run:
             time.sleep(0.005)
         self.kill(what)
 
-    def kill_on_create(self, folder, prefix, what):
-        """SIGKILL on the creation of a file named prefix* in folder (inotify: no polling
-        delay, so the kill lands while the file is being written)."""
+    def kill_on_event(self, folder, prefix, mask, what):
+        """SIGKILL on the first inotify event of `mask` (IN_CREATE, IN_MODIFY) for a file
+        named prefix* in folder: no polling delay, so the kill lands inside the write."""
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
         fd = libc.inotify_init1(os.O_NONBLOCK)
-        if fd < 0 or libc.inotify_add_watch(fd, folder.encode(), IN_CREATE) < 0:
+        if fd < 0 or libc.inotify_add_watch(fd, folder.encode(), mask) < 0:
             fail(f"inotify on {folder}: errno {ctypes.get_errno()}")
         deadline = time.monotonic() + TIMEOUT
         try:
@@ -141,6 +144,20 @@ def main():
     def exists(name):
         return lambda: os.path.exists(os.path.join(out, name))
 
+    def after_write_kill(name, temporary):
+        """The checkpoint is absent, or complete if the write beat the kill."""
+        final = os.path.join(out, name)
+        if os.path.exists(final):
+            with open(final, "rb") as f:
+                if f.read() != reference[name]:
+                    fail(f"{name} exists after the kill but is not the complete checkpoint")
+            print(f"note: the write of {name} completed before the kill landed")
+            return
+        left = os.path.join(out, temporary)
+        size = os.path.getsize(left) if os.path.exists(left) else 0
+        print(f"{name} absent; the kill left {temporary} ({size} of {len(reference[name])} "
+              "bytes), which --resume does not take")
+
     def resumed(run, stages, fresh):
         """The run took the checkpoints of `stages` and made `fresh` again."""
         for stage in stages:
@@ -161,29 +178,25 @@ def main():
     resumed(run, [], ["sample"])
     # 3. Inside the write of iso5.ckpt.
     run = Run(abrade, input_file, out, True)
-    temporary = run.kill_on_create(out, "iso5.ckpt.tmp", "while iso5.ckpt was being written")
+    temporary = run.kill_on_event(out, "iso5.ckpt.tmp", IN_CREATE,
+                                  "on the creation of iso5.ckpt's temporary")
     resumed(run, ["sample"], [])
-    final = os.path.join(out, "iso5.ckpt")
-    if os.path.exists(final):
-        # The write finished before the kill arrived: then the file must be the whole one.
-        with open(final, "rb") as f:
-            if f.read() != reference["iso5.ckpt"]:
-                fail("iso5.ckpt exists after the kill but is not the complete checkpoint")
-        print("note: the write of iso5.ckpt completed before the kill landed")
-    else:
-        left = os.path.join(out, temporary)
-        size = os.path.getsize(left) if os.path.exists(left) else 0
-        print(f"iso5.ckpt absent; the kill left {temporary} ({size} of "
-              f"{len(reference['iso5.ckpt'])} bytes), which --resume does not take")
+    after_write_kill("iso5.ckpt", temporary)
     # 4. During the second isotropic stage.
     run = Run(abrade, input_file, out, True)
     run.kill_when(exists("iso5.ckpt"), "during stage iso10")
     resumed(run, ["sample"], ["iso5"])
-    # 5. During the first shear test (its series half written).
+    # 5. Inside the write of iso10.ckpt, its bytes in the temporary, before the rename.
+    run = Run(abrade, input_file, out, True)
+    temporary = run.kill_on_event(out, "iso10.ckpt.tmp", IN_MODIFY,
+                                  "on the first write into iso10.ckpt's temporary")
+    resumed(run, ["iso5"], [])
+    after_write_kill("iso10.ckpt", temporary)
+    # 6. During the first shear test (its series half written).
     run = Run(abrade, input_file, out, True)
     run.kill_when(exists("shear5/series.csv.partial"), "during shear test shear5")
     resumed(run, ["iso5"], ["iso10"])
-    # 6. During the second shear test.
+    # 7. During the second shear test.
     run = Run(abrade, input_file, out, True)
     run.kill_when(exists("shear5/series.csv"), "during shear test shear10")
     resumed(run, ["iso5", "iso10"], [])
@@ -201,7 +214,7 @@ def main():
     for name, content in reference.items():
         if resumed[name] != content:
             fail(f"{name} differs from the uninterrupted run's")
-    print(f"all {len(reference)} files the same byte for byte after 6 kills; "
+    print(f"all {len(reference)} files the same byte for byte after 7 kills; "
           f"{time.monotonic() - started:.1f} s in all")
 
 

@@ -39,6 +39,8 @@ target_include_directories(abrade_sanitized_engine PUBLIC ${ABRADE_SRC}/..)
 target_link_libraries(abrade_sanitized_engine PUBLIC Eigen3::Eigen fmt::fmt ZLIB::ZLIB
                                                      OpenMP::OpenMP_CXX)
 target_compile_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
+# At -O1 with the sanitizers clang cannot honour the contact loop's `omp simd`, and says so.
+target_compile_options(abrade_sanitized_engine PRIVATE -Wno-pass-failed)
 target_link_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
 target_precompile_headers(abrade_sanitized_engine PRIVATE <Eigen/Core> <Eigen/Geometry>
                                                           <fmt/format.h> <algorithm> <vector>)
