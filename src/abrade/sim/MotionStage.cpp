@@ -41,7 +41,8 @@ bool Simulation::integrateBodies() {
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
     // Each body is screened for the state check as soon as it is integrated, while its values
-    // are at hand (a pass of its own cost 5-7% of a step of 27,000 spheres). Only ever set.
+    // are at hand (a pass of its own over the bodies measured 5-7% of a step of 27,000
+    // spheres, this about 3%: docs/reliability.md). Only ever set.
     std::atomic<bool> failed = false;
     parallelFor(m_settings.threads, n, [&](std::int64_t i) {
         const bool lone = b.isLoneSphere[i];

@@ -34,7 +34,7 @@ template <class V> bool allFinite(const V& v) {
 /// reaches these two in the same step (v += F·Δt/m; ω from the torque, the angular momentum
 /// and the orientation; x += v·Δt from a finite v stays finite), and !(a ≤ b) is true for a
 /// NaN a: so the screen is never false in a step where bodyFault first finds something, and
-/// it reads only what the integration has at hand (a wider screen cost 4% of a step).
+/// it reads only what the integration has at hand (its cost: docs/reliability.md).
 inline bool mayHaveFault(const BodyStore& b, std::size_t i, Real dt, Real maxTravel) {
     const Real dt2 = dt * dt;
     const Real move = b.velocity[i].squaredNorm() * dt2;

@@ -80,6 +80,26 @@ TEST(StateCheck, InfiniteAppliedForceIsCaughtInTheVelocityOfTheSameStep) {
     EXPECT_EQ(d.step, 1);
 }
 
+// A NaN torque on a clump reaches its angular momentum, then its angular velocity, in the same
+// step: the first of them in the order of the step is named (the cause, not the consequence).
+TEST(StateCheck, NanTorqueOnAClumpIsNamedInItsAngularMomentum) {
+    Simulation sim = twoSpheres();
+    BodyDescription clump;
+    clump.members = {Sphere{Vec3(-0.01, 0, 0), 0.01}, Sphere{Vec3(0.01, 0, 0), 0.01}};
+    clump.mass = 0.02;
+    clump.principalInertia = Vec3(1e-6, 2e-6, 2e-6);
+    clump.position = Vec3(0, 1, 0);
+    const BodyId id = sim.addBody(clump);
+    sim.setAppliedLoad(id, Vec3::Zero(), Vec3(kNaN, 0, 0));
+    const NumericalFault::Details d = faultWithin(sim, 1);
+    EXPECT_EQ(d.index, id);
+    EXPECT_EQ(d.quantity, FaultQuantity::AngularMomentum);
+    // On a lone sphere (no angular momentum kept) the same torque is named in ω.
+    Simulation lone = twoSpheres();
+    lone.setAppliedLoad(0, Vec3::Zero(), Vec3(0, kNaN, 0));
+    EXPECT_EQ(faultWithin(lone, 1).quantity, FaultQuantity::AngularVelocity);
+}
+
 // Under a constant force F from rest, leapfrog gives v_n = n F Δt / m, so the centroid moves
 // by n F Δt² / m in step n: with F = k × (the force that moves it f·R in one step), the
 // first step over the limit is the first n with n k > 1.
