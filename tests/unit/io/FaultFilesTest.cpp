@@ -30,17 +30,27 @@ NumericalFault faultOf(Simulation& sim) {
     throw std::logic_error("no fault");
 }
 
+// A simulation at its fault, and its checkpoint.
+struct Faulty {
+    Simulation sim{SimulationSettings{.fixedTimeStep = 1e-6}};
+    NumericalFault fault = faultOf(sim);
+    CheckpointWriter state = checkpointOf(sim);
+
+    static CheckpointWriter checkpointOf(const Simulation& sim) {
+        CheckpointWriter writer;
+        sim.save(writer);
+        return writer;
+    }
+};
+
 TEST(FaultFiles, TheCheckpointRestoresTheStateOfTheFaultAndTheMessageNamesTheFiles) {
     const auto folder = std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "fault-files" / "run";
     std::filesystem::remove_all(folder);
-    SimulationSettings settings;
-    settings.fixedTimeStep = 1e-6;
-    Simulation sim(settings);
-    const NumericalFault fault = faultOf(sim);
-    CheckpointWriter state;
-    sim.save(state);
+    Faulty f;
+    const NumericalFault& fault = f.fault;
+    const Simulation& sim = f.sim;
     try {
-        throwWithFaultFiles(fault, folder, state, sim, WallView{});
+        throwWithFaultFiles(fault, folder, f.state, f.sim, WallView{});
         FAIL() << "no NumericalError";
     } catch (const NumericalError& error) {
         const std::string message = error.what();
@@ -62,14 +72,10 @@ TEST(FaultFiles, AFolderThatCannotBeWrittenStillGivesTheFaultsMessage) {
     std::filesystem::create_directories(dir);
     const auto file = dir / "a-file";
     std::ofstream(file) << "not a folder\n";
-    SimulationSettings settings;
-    settings.fixedTimeStep = 1e-6;
-    Simulation sim(settings);
-    const NumericalFault fault = faultOf(sim);
-    CheckpointWriter state;
-    sim.save(state);
+    Faulty f;
+    const NumericalFault& fault = f.fault;
     try {
-        throwWithFaultFiles(fault, file / "out", state, sim, WallView{});
+        throwWithFaultFiles(fault, file / "out", f.state, f.sim, WallView{});
         FAIL() << "no NumericalError";
     } catch (const NumericalError& error) {
         const std::string message = error.what();
