@@ -139,16 +139,21 @@ void Simulation::computeContactForces() {
     const SphereGeometry* geometry = m_spheres.geometry.data();
     const SphereMotion* motion = m_spheres.motion.data();
     const MaterialId* material = m_spheres.material.data();
-    const PairArrays arrays{
-        m_sphereContacts.first.data(), m_sphereContacts.second.data(),
-        // The layouts are pinned by static_asserts; a cast, not a
-        // member access, so that empty stores (null data) stay defined.
-        reinterpret_cast<const Real*>(geometry), reinterpret_cast<const Real*>(motion), material,
-        m_pairParams.data(), std::int32_t(m_materials.size()),
-        m_uniformSphereMaterial >= 0 ? &pairParams(m_uniformSphereMaterial, m_uniformSphereMaterial)
-                                     : nullptr,
-        reinterpret_cast<Real*>(m_sphereContacts.history.data()),
-        reinterpret_cast<Real*>(m_sphereContacts.output.data()), dt};
+    const PairArrays arrays{m_sphereContacts.first.data(),
+                            m_sphereContacts.second.data(),
+                            // The layouts are pinned by static_asserts; a cast, not a
+                            // member access, so that empty stores (null data) stay defined.
+                            reinterpret_cast<const Real*>(geometry),
+                            reinterpret_cast<const Real*>(motion),
+                            material,
+                            m_pairParams.data(),
+                            std::int32_t(m_materials.size()),
+                            m_uniformSphereMaterial >= 0
+                                ? &pairParams(m_uniformSphereMaterial, m_uniformSphereMaterial)
+                                : nullptr,
+                            reinterpret_cast<Real*>(m_sphereContacts.history.data()),
+                            reinterpret_cast<Real*>(m_sphereContacts.output.data()),
+                            dt};
     const std::int32_t partitions = m_partitions.count();
 
     parallelFor(
