@@ -2,7 +2,9 @@
 /// isotropic stages (a checkpoint after each), then its shear tests, each from its stage's
 /// checkpoint — and at the end the figures and report. With --jobs N, up to N jobs (a
 /// series' stages, or one test) run at once as separate processes of this program
-/// (`run FILE --job SERIES[/TEST]`); a test starts once its series' stages are done.
+/// (`run FILE --job SERIES[/TEST]`); a test starts once its series' stages are done. A
+/// numerical fault writes fault.ckpt and a VTK frame in the folder of its stage or test
+/// (exit code 3).
 
 #include "TriaxialRun.hpp"
 
@@ -10,6 +12,7 @@
 
 #include "abrade/config/TriaxialExperimentLoader.hpp"
 #include "abrade/core/Error.hpp"
+#include "abrade/lab/StageFault.hpp"
 #include "abrade/lab/TriaxialSequence.hpp"
 
 #include <fmt/format.h>
@@ -104,6 +107,9 @@ public:
                              (m_out / "figures").string()));
     }
 
+    /// The output folder.
+    const std::filesystem::path& out() const { return m_out; }
+
 private:
     std::vector<std::string> jobIds() const {
         std::vector<std::string> ids;
@@ -174,10 +180,15 @@ private:
 
 void runTriaxial(const TriaxialRunOptions& o) {
     TriaxialRunner runner(o);
-    if (!o.job.empty())
-        runner.runJob(o.job);
-    else
-        runner.runAll();
+    try {
+        if (!o.job.empty())
+            runner.runJob(o.job);
+        else
+            runner.runAll();
+    } catch (const StageFault& fault) {
+        // In the process of a job under --jobs too: each writes its own folder.
+        throwWithStageFaultFiles(fault, runner.out());
+    }
 }
 
 } // namespace abrade::app

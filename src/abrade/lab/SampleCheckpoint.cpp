@@ -31,9 +31,8 @@ template <class Archive, class State> void testFields(Archive& a, State& t) {
 
 } // namespace
 
-void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
-                          const TriaxialCell& cell, const ClumpWear* wear,
-                          const ShearTestState* test) {
+CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
+                                  const ClumpWear* wear, const ShearTestState* test) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -49,7 +48,13 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
         auto write = [&](const auto& value) { t.write(value); };
         testFields(write, *test);
     }
-    writer.write(path);
+    return writer;
+}
+
+void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
+                          const TriaxialCell& cell, const ClumpWear* wear,
+                          const ShearTestState* test) {
+    sampleCheckpoint(sim, cell, wear, test).write(path);
 }
 
 namespace {

@@ -2,6 +2,7 @@
 /// A prepared sample on disk: the engine's checkpoint sections plus a "cell" section with
 /// the ids and dimensions of the triaxial cell (docs/checkpoint-format.md).
 
+#include "abrade/io/CheckpointWriter.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/wear/ClumpWear.hpp"
@@ -11,9 +12,14 @@
 
 namespace abrade {
 
-/// Writes the simulation and the cell of `sample` to `path` atomically, with the wear state
-/// when `wear` is given (section "lab.wear") and the state of a running shear test when
-/// `test` is (section "lab.shear-test").
+/// The checkpoint of a simulation and its cell, assembled in memory, with the wear state when
+/// `wear` is given (section "lab.wear") and the state of a running shear test when `test` is
+/// (section "lab.shear-test").
+CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
+                                  const ClumpWear* wear = nullptr,
+                                  const ShearTestState* test = nullptr);
+
+/// Writes sampleCheckpoint(sim, cell, wear, test) to `path` atomically.
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
                           const TriaxialCell& cell, const ClumpWear* wear = nullptr,
                           const ShearTestState* test = nullptr);

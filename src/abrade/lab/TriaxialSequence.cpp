@@ -6,6 +6,7 @@
 #include "abrade/lab/IsotropicCompression.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/ShearTest.hpp"
+#include "abrade/lab/StageFault.hpp"
 #include "abrade/lab/WearSetup.hpp"
 
 #include <fmt/format.h>
@@ -24,8 +25,7 @@ void writeFrame(Simulation& sim, const TriaxialCell& cell, const std::filesystem
                 const std::string& prefix = {}, std::span<const Real> wornVolume = {}) {
     std::filesystem::create_directories(folder);
     writeSimulationFrame(sim, folder / (prefix + "particles.vtu"), folder / (prefix + "walls.vtu"),
-                         WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius},
-                         wornVolume);
+                         cellWallView(sim, cell), wornVolume);
 }
 
 /// SERIES/<test>/particles.csv: initial and current volume and the recession events of
@@ -66,19 +66,24 @@ std::string jsonString(const std::string& text) {
 
 } // namespace
 
+WallView cellWallView(const Simulation& sim, const TriaxialCell& cell) {
+    return WallView{Vec3(0, 0, 0.5 * cellHeight(sim, cell)), 2.4 * cell.radius};
+}
+
 std::vector<SeriesLayout> seriesLayouts(const TriaxialExperimentConfig& config,
                                         const std::filesystem::path& out) {
     std::vector<SeriesLayout> layouts;
     const bool single = config.wear.coefficients.size() == 1;
     for (Real k : config.wear.coefficients) {
         const std::string name = fmt::format("k{:g}", k);
-        layouts.push_back(SeriesLayout{name, k, single ? out : out / name});
+        const std::filesystem::path subfolder = single ? "" : name;
+        layouts.push_back(SeriesLayout{name, k, out / subfolder, subfolder});
     }
     return layouts;
 }
 
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out) {
-    return out / "sample" / "sample.ckpt";
+    return out / kSampleFolder / "sample.ckpt";
 }
 
 std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
@@ -104,10 +109,10 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
     PreparedSample sample = prepareSample(config, progress);
     std::filesystem::create_directories(sampleFile.parent_path());
     saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
-    writeGradingCsv(out / "sample" / "grading.csv", sample.report.grading);
-    writeFileAtomically(out / "sample" / "sample.md",
+    writeGradingCsv(out / kSampleFolder / "grading.csv", sample.report.grading);
+    writeFileAtomically(out / kSampleFolder / "sample.md",
                         formatSampleReport(sample.report, config.particles.grading.name));
-    if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / "sample");
+    if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / kSampleFolder);
 }
 
 void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
@@ -134,8 +139,13 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
     for (std::size_t i = first; i < config.stages.size(); ++i) {
         const IsotropicStageConfig& stage = config.stages[i];
         Simulation& sim = *state.sample.sim;
-        const IsotropicResult r = compressIsotropically(sim, state.sample.cell, stage, servo,
-                                                        *state.wear, inSeries);
+        const std::filesystem::path folder = series.folder / stage.name;
+        const IsotropicResult r = runStage(
+            fmt::format("stage '{}'", stage.name), (series.subfolder / stage.name).string(),
+            state.sample, [&] {
+                return compressIsotropically(sim, state.sample.cell, stage, servo, *state.wear,
+                                             inSeries);
+            });
         saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
                              state.wear.get());
         progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
@@ -145,8 +155,7 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                              r.membrane.least, r.membrane.largest, r.membrane.deviation,
                              r.bottomStress, r.topStress, state.wear->massLostPercent(sim)));
         if (config.output.vtk)
-            writeFrame(sim, state.sample.cell, series.folder / stage.name, {},
-                       state.wear->wornVolume());
+            writeFrame(sim, state.sample.cell, folder, {}, state.wear->wornVolume());
     }
 }
 
@@ -186,7 +195,11 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
     outputs.checkpoint = [&](const ShearTestState& now) {
         saveSampleCheckpoint(checkpoint, sim, cell, state.wear.get(), &now);
     };
-    runShearTest(sim, cell, test, stage.pressure, servo, *state.wear, state.test, outputs);
+    runStage(fmt::format("test '{}'", test.name), (series.subfolder / test.name).string(),
+             state.sample, [&] {
+                 runShearTest(sim, cell, test, stage.pressure, servo, *state.wear, state.test,
+                              outputs);
+             });
     if (state.wear->active()) writeParticleWear(sim, *state.wear, folder / "particles.csv");
     if (config.output.vtk) writeFrame(sim, cell, folder, {}, state.wear->wornVolume());
     // A complete series.csv marks the test done (resume skips it); its checkpoint is then

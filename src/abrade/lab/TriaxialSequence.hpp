@@ -5,6 +5,7 @@
 /// can run as separate processes). Layout of OUT in docs/triaxial-cell.md.
 
 #include "abrade/config/TriaxialExperiment.hpp"
+#include "abrade/io/SimulationFrame.hpp"
 #include "abrade/lab/CellServo.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 
@@ -23,11 +24,18 @@ struct SeriesLayout {
     /// Where its checkpoints and test folders go: OUT itself when the experiment has one
     /// series, else OUT/<name>.
     std::filesystem::path folder;
+    /// The same relative to OUT: empty, or <name>.
+    std::filesystem::path subfolder;
 };
 
 /// The series of `config` (one per wear coefficient, in file order) under `out`.
 std::vector<SeriesLayout> seriesLayouts(const TriaxialExperimentConfig& config,
                                         const std::filesystem::path& out);
+
+/// How the walls of a frame of the cell are drawn: the platens as squares of 2.4 cell radii
+/// centred on the sample's axis at mid-height.
+WallView cellWallView(const Simulation& sim, const TriaxialCell& cell);
+
 /// OUT/sample/sample.ckpt.
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out);
 /// SERIES/<stage>.ckpt.
@@ -44,7 +52,8 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
 /// Runs the isotropic stages of series `series` in order from the sample checkpoint, with
 /// that series' wear, writing each stage's checkpoint. With `resume`, a checkpoint already
 /// on disk is loaded instead of being made again (the run is deterministic, so the result
-/// is the same bit for bit).
+/// is the same bit for bit). A NumericalFault becomes a StageFault naming the stage
+/// (lab/StageFault.hpp).
 void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
                         const std::filesystem::path& out, bool resume, const ServoSettings& servo,
                         const ProgressSink& progress);
@@ -57,7 +66,8 @@ std::filesystem::path testCheckpointPath(const SeriesLayout& series, const Shear
 /// SERIES/<test>/series.csv (as series.csv.partial until complete), a checkpoint every
 /// output.checkpointInterval steps (removed once the test is complete), a VTK frame of the
 /// end state if output.vtk, frames during the test every output.vtkInterval, and
-/// SERIES/<test>/particles.csv (per-particle wear: docs/wear.md).
+/// SERIES/<test>/particles.csv (per-particle wear: docs/wear.md). A NumericalFault becomes a
+/// StageFault naming the test.
 void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const SeriesLayout& series,
                                 std::size_t index, bool resume, const ServoSettings& servo,
                                 const ProgressSink& progress);
