@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -141,6 +142,9 @@ TEST(ClumpWear, SlidingClumpLosesArchardVolumeOfTheDistanceSlid) {
     EXPECT_LT(largestForce, 1.04 * SlidingPair::kLoad);
     EXPECT_NEAR(t.requested, independent, 1e-9 * independent);
     EXPECT_NEAR(slid, SlidingPair::kDistance, 0.01 * SlidingPair::kDistance);
+    std::printf("removed %.6g m3 = %.5f x k mu F_N d; %lld events; load %.3f to %.3f N\n",
+                t.removed, t.removed / archard, static_cast<long long>(t.events), leastForce,
+                largestForce);
     // The volume removed is Archard's k μ F_N d within 2%, pending nothing.
     EXPECT_NEAR(t.removed, archard, 0.02 * archard);
     EXPECT_EQ(t.pending, 0);
