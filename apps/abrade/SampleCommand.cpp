@@ -27,6 +27,7 @@ struct SampleOptions {
     std::string experiment;
     std::string outDir; ///< overrides output.directory when given
     int threads = 0;    ///< overrides run.threads when > 0
+    bool resume = false; ///< continue from OUT/sample/preparation.ckpt
 };
 
 void makeSample(const SampleOptions& o) {
@@ -37,8 +38,10 @@ void makeSample(const SampleOptions& o) {
     const std::filesystem::path out = base / kSampleFolder;
     PreparedSample sample;
     try {
-        sample = prepareSample(config,
-                               [](const std::string& line) { fmt::print(stderr, "{}\n", line); });
+        sample = prepareSample(
+            config, [](const std::string& line) { fmt::print(stderr, "{}\n", line); },
+            PreparationCheckpoint{preparationCheckpointPath(base),
+                                  config.output.checkpointInterval, o.resume});
     } catch (const StageFault& fault) {
         throwWithStageFaultFiles(fault, base);
     }
@@ -61,6 +64,8 @@ void registerSampleCommand(CLI::App& app) {
     cmd->add_option("experiment", options->experiment, "triaxial experiment file (TOML)")
         ->required();
     cmd->add_option("--out", options->outDir, "output folder (default: output.directory)");
+    cmd->add_flag("--resume", options->resume,
+                  "continue an interrupted preparation from OUT/sample/preparation.ckpt");
     cmd->add_option("--threads", options->threads, "OpenMP threads (default: run.threads)")
         ->check(CLI::PositiveNumber);
     cmd->callback([options] { makeSample(*options); });

@@ -161,11 +161,13 @@ def main():
     def resumed(run, stages, fresh):
         """The run took the checkpoints of `stages` and made `fresh` again (a series resumes
         from its last stage checkpoint: "[sample] resumed from", "[k0/iso10] resumed from")."""
+        # A preparation continued from its own checkpoint still makes the sample.
+        lines = [line for line in run.text().splitlines() if "preparation.ckpt" not in line]
         for stage in stages:
-            if f"{stage}] resumed from" not in run.text():
+            if not any(f"{stage}] resumed from" in line for line in lines):
                 fail(f"the run did not resume from {stage}'s checkpoint:\n" + run.text())
         for stage in fresh:
-            if f"{stage}] resumed from" in run.text():
+            if any(f"{stage}] resumed from" in line for line in lines):
                 fail(f"the run resumed {stage}, which the kill had stopped:\n" + run.text())
 
     # 1. While the sample is being made (its clumps are in the cell and stepping).
@@ -173,10 +175,16 @@ def main():
     run.kill_when(lambda: "spheres, time step" in run.text(), "during sample preparation")
     if os.path.exists(os.path.join(out, "sample", "sample.ckpt")):
         fail("sample.ckpt exists after a kill during sample preparation")
+    # 1b. Resumed, and killed again once the preparation has written its own checkpoint: the
+    # next run continues the preparation from there.
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("sample/preparation.ckpt"), "during sample preparation, after its checkpoint")
     # 2. During the first isotropic stage.
     run = Run(abrade, input_file, out, True)
     run.kill_when(exists("sample/sample.ckpt"), "during stage iso5")
     resumed(run, [], ["sample"])
+    if "preparation.ckpt (step" not in run.text():
+        fail("the sample preparation did not continue from its checkpoint:\n" + run.text())
     # 3. Inside the write of iso5.ckpt.
     run = Run(abrade, input_file, out, True)
     temporary = run.kill_on_event(out, "iso5.ckpt.tmp", IN_CREATE,

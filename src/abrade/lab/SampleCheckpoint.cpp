@@ -57,9 +57,7 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
     sampleCheckpoint(sim, cell, wear, test).write(path);
 }
 
-namespace {
-
-PreparedSample readSample(const CheckpointReader& reader, int threads) {
+PreparedSample readSampleCheckpoint(const CheckpointReader& reader, int threads) {
     PreparedSample sample;
     sample.sim = std::make_unique<Simulation>(Simulation::restore(reader, threads));
     CheckpointSectionReader s = reader.section(kCellSection);
@@ -85,16 +83,14 @@ PreparedSample readSample(const CheckpointReader& reader, int threads) {
     return sample;
 }
 
-} // namespace
-
 PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads) {
-    return readSample(CheckpointReader(path), threads);
+    return readSampleCheckpoint(CheckpointReader(path), threads);
 }
 
 WornSample loadWornSample(const std::filesystem::path& path, int threads,
                           const WearSettings& settings) {
     const CheckpointReader reader(path);
-    WornSample worn{readSample(reader, threads), nullptr};
+    WornSample worn{readSampleCheckpoint(reader, threads), nullptr};
     Simulation& sim = *worn.sample.sim;
     worn.wear = reader.hasSection("lab.wear")
                     ? std::make_unique<ClumpWear>(ClumpWear::restore(reader, sim, settings))

@@ -2,6 +2,7 @@
 /// A prepared sample on disk: the engine's checkpoint sections plus a "cell" section with
 /// the ids and dimensions of the triaxial cell (docs/checkpoint-format.md).
 
+#include "abrade/io/CheckpointReader.hpp"
 #include "abrade/io/CheckpointWriter.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 #include "abrade/lab/ShearTest.hpp"
@@ -28,6 +29,8 @@ void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& s
 /// `threads` worker threads. Throws InputError naming the file for a missing, corrupted,
 /// truncated or wrong-version file, or a cell that does not fit its simulation.
 PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threads);
+/// The same from an open checkpoint (whose other sections the caller reads).
+PreparedSample readSampleCheckpoint(const CheckpointReader& reader, int threads);
 
 /// A sample read back with its wear state.
 struct WornSample {

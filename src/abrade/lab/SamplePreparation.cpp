@@ -4,6 +4,7 @@
 #include "abrade/io/ClumpTemplateFile.hpp"
 #include "abrade/lab/DepositionPacking.hpp"
 #include "abrade/lab/MaterialConversion.hpp"
+#include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/StageFault.hpp"
 #include "abrade/shape/ParticleShape.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
@@ -29,24 +30,56 @@ constexpr Real kApproachFactor = 10;
 /// Seconds between two progress lines.
 constexpr auto kProgressEvery = std::chrono::seconds(5);
 
-/// Runs a settling phase and reports progress; each phase has its own name in messages.
+constexpr std::string_view kPreparationSection = "lab.preparation";
+
+/// The phases of the preparation, in order.
+enum Phase : std::int32_t { kDeposition = 0, kCompaction = 1, kFullFriction = 2, kDone = 3 };
+
+/// Where the preparation is: the phase, its end in simulated time, whether the platen has
+/// touched the sample (compaction), and the report's figures of the placement.
+struct PreparationState {
+    std::int32_t phase = kDeposition;
+    Real phaseEnd = -1; ///< < 0: the phase has not started
+    bool touching = false;
+    Real mass = 0, depositedHeight = 0, wallSeconds = 0;
+    std::uint64_t count = 0;
+};
+
+template <class Archive, class State> void preparationFields(Archive& a, State& p) {
+    a(p.phase);
+    a(p.phaseEnd);
+    a(p.touching);
+    a(p.mass);
+    a(p.depositedHeight);
+    a(p.wallSeconds);
+    a(p.count);
+}
+
+/// Runs the settling phases, reports progress and writes the preparation's checkpoints; each
+/// phase has its own name in messages.
 class PhaseRunner {
 public:
-    PhaseRunner(PreparedSample& sample, const ProgressSink& progress)
-        : m_sample(sample), m_sim(*sample.sim), m_cell(sample.cell), m_progress(progress) {}
+    PhaseRunner(PreparedSample& sample, PreparationState& state,
+                const PreparationCheckpoint& checkpoint, Clock::time_point start,
+                const ProgressSink& progress)
+        : m_sample(sample), m_sim(*sample.sim), m_cell(sample.cell), m_state(state),
+          m_checkpoint(checkpoint), m_start(start), m_progress(progress),
+          m_nextCheckpoint((m_sim.stepCount() / checkpoint.interval + 1) * checkpoint.interval) {}
 
     /// Steps until every clump is at rest under gravity: its unbalanced force below
     /// `restRatio` × its weight. (The mean ratio to the mean contact force is not enough: a
     /// seated platen loads the contacts so much that a clump still falling hardly counts.)
-    /// NumericalError after `maxTime` of simulated time.
-    void settle(const std::string& phase, Real restRatio, Real maxTime) {
+    /// NumericalError after `maxTime` of simulated time. Nothing if `phase` is already done.
+    void settle(Phase index, const std::string& phase, Real restRatio, Real maxTime) {
+        if (!begin(index, maxTime)) return;
         inPhase(phase, [&] {
-            const Real end = m_sim.time() + maxTime;
+            const Real end = m_state.phaseEnd;
             while (true) {
                 m_sim.run(kCheckInterval);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
                 report(phase);
-                if (ratio < restRatio) return;
+                if (ratio < restRatio) return finish(index);
+                maybeCheckpoint();
                 if (m_sim.time() > end)
                     throw NumericalError(fmt::format(
                         "sample preparation, {}: the sample did not come to rest within {:.3g} s "
@@ -61,10 +94,12 @@ public:
     /// the platen carries `seatingStress`; it approaches at kApproachFactor × speed until it
     /// first touches, so a sample already shorter than `height` is still seated.
     void compact(Real height, Real speed, Real seatingStress, Real maxTime) {
+        const bool fresh = m_state.phase == kCompaction && m_state.phaseEnd < 0;
+        if (!begin(kCompaction, maxTime)) return;
         inPhase("compaction", [&] {
-            const Real end = m_sim.time() + maxTime;
-            bool touching = false;
-            setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
+            const Real end = m_state.phaseEnd;
+            bool& touching = m_state.touching;
+            if (fresh) setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
             while (true) {
                 m_sim.run(kCheckInterval / 10);
                 const Real stress = platenStresses(m_sim, m_cell).second;
@@ -75,6 +110,7 @@ public:
                 if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress))
                     break;
                 report("compaction");
+                maybeCheckpoint();
                 if (m_sim.time() > end)
                     throw NumericalError(fmt::format(
                         "sample preparation, compaction: the top platen did not reach the height "
@@ -83,10 +119,40 @@ public:
                         height, seatingStress, maxTime, cellHeight(m_sim, m_cell)));
             }
             setCellMotion(m_sim, m_cell, 0, {});
+            finish(kCompaction);
         });
     }
 
+    /// Writes the preparation's checkpoint (engine, cell, state) to checkpoint.file.
+    void save() {
+        m_state.wallSeconds = std::chrono::duration<double>(Clock::now() - m_start).count();
+        CheckpointWriter writer = sampleCheckpoint(m_sim, m_cell);
+        CheckpointSectionWriter& section = writer.section(kPreparationSection);
+        auto write = [&](const auto& value) { section.write(value); };
+        preparationFields(write, m_state);
+        std::filesystem::create_directories(m_checkpoint.file.parent_path());
+        writer.write(m_checkpoint.file);
+    }
+
 private:
+    // Whether phase `index` is to run (not done yet); starts its clock when it is new.
+    bool begin(Phase index, Real maxTime) {
+        if (m_state.phase > index) return false;
+        if (m_state.phaseEnd < 0) m_state.phaseEnd = m_sim.time() + maxTime;
+        return true;
+    }
+    void finish(Phase index) {
+        m_state.phase = index + 1;
+        m_state.phaseEnd = -1;
+        m_state.touching = false;
+    }
+    // Every checkpoint.interval steps, at a check (where a resumed preparation goes on).
+    void maybeCheckpoint() {
+        if (m_checkpoint.file.empty() || m_sim.stepCount() < m_nextCheckpoint) return;
+        save();
+        m_nextCheckpoint = (m_sim.stepCount() / m_checkpoint.interval + 1) * m_checkpoint.interval;
+    }
+
     // A NumericalFault in a phase names it and keeps the sample for the diagnostic files.
     template <class Work> void inPhase(const std::string& phase, const Work& work) {
         runStage("sample preparation, " + phase, std::string(kSampleFolder), m_sample, work);
@@ -108,9 +174,74 @@ private:
     PreparedSample& m_sample;
     Simulation& m_sim;
     const TriaxialCell& m_cell;
+    PreparationState& m_state;
+    const PreparationCheckpoint& m_checkpoint;
+    Clock::time_point m_start;
     const ProgressSink& m_progress;
     Clock::time_point m_last = Clock::now();
+    std::int64_t m_nextCheckpoint;
 };
+
+/// The preparation saved in `file`, and its state.
+PreparedSample resumePreparation(const std::filesystem::path& file, int threads,
+                                 PreparationState& state) {
+    const CheckpointReader reader(file);
+    PreparedSample sample = readSampleCheckpoint(reader, threads);
+    CheckpointSectionReader section = reader.section(kPreparationSection);
+    auto read = [&](auto& value) { section.read(value); };
+    preparationFields(read, state);
+    section.finish();
+    if (!(state.phase >= kDeposition && state.phase < kDone && state.count ==
+                                                                     sample.sim->bodies().size()))
+        section.fail("the preparation state does not fit the saved simulation");
+    return sample;
+}
+
+/// Deposits the clumps of `scales` in the cylinder and adds the cell: the simulation at the
+/// start of the deposition, with the placement's figures in `state`.
+PreparedSample placeClumps(const TriaxialExperimentConfig& config, const ClumpTemplate& unit,
+                           const std::vector<Real>& scales, PreparationState& state,
+                           const ProgressSink& progress) {
+    const auto start = Clock::now();
+    const GradedParticlesConfig& particles = config.particles;
+    const SampleConfig& sample = config.sample;
+    const Real density = config.materials[particles.material].elastic->density;
+    std::vector<ClumpTemplate> shapes;
+    shapes.reserve(scales.size());
+    for (const Real s : scales)
+        shapes.push_back(scaled(unit, s));
+
+    // Placement draws from its own stream so that it does not shift when the scale draw
+    // changes its use of random numbers.
+    SeededRandom random(config.run.seed ^ 0x9E3779B97F4A7C15ull);
+    const Real radius = 0.5 * sample.diameter;
+    const std::vector<ClumpPose> poses = depositInCylinder(shapes, radius, random);
+    progress(fmt::format("[sample] {} clumps deposited in the cylinder ({:.1f} s)", poses.size(),
+                         std::chrono::duration<double>(Clock::now() - start).count()));
+
+    PreparedSample result;
+    result.sim = std::make_unique<Simulation>(runSettings(config.run));
+    Simulation& sim = *result.sim;
+    for (const MaterialConfig& m : config.materials)
+        sim.addMaterial(toMaterial(m));
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+        sim.addBody(placeClump(shapes[i], density, poses[i].position, poses[i].orientation,
+                               particles.material));
+        state.mass += density * shapes[i].volume;
+        for (const Sphere& s : shapes[i].spheres) {
+            const Real top = (poses[i].position + poses[i].orientation * s.centre).z() + s.radius;
+            state.depositedHeight = std::max(state.depositedHeight, top);
+        }
+    }
+    state.count = shapes.size();
+    result.cell = addTriaxialCell(sim, radius, state.depositedHeight + kPlatenGap,
+                                  config.cell.membraneAround, config.cell.membraneRows,
+                                  config.cell.platenMaterial, config.cell.membraneMaterial);
+    progress(fmt::format("[sample] {} spheres, time step {:.3g} s, deposited height {:.4f} m",
+                         sim.spheres().size(), sim.timeStep(), state.depositedHeight));
+
+    return result;
+}
 
 } // namespace
 
@@ -160,7 +291,10 @@ Real solidVolume(const Simulation& sim) {
     return volume;
 }
 
-PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress) {
+PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress,
+                             const PreparationCheckpoint& checkpoint) {
+    if (checkpoint.interval < 1)
+        throw std::invalid_argument("the preparation checkpoint interval must be >= 1");
     const auto start = Clock::now();
     const GradedParticlesConfig& particles = config.particles;
     const SampleConfig& sample = config.sample;
@@ -176,51 +310,45 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
             : drawGradingScalesForMass(particles.grading, report.unitSieveSize, unit.volume,
                                        density, *particles.mass, config.run.seed);
     report.grading = checkGrading(particles.grading, report.unitSieveSize, scales);
-    std::vector<ClumpTemplate> shapes;
-    shapes.reserve(scales.size());
-    for (const Real s : scales)
-        shapes.push_back(scaled(unit, s));
 
-    // Placement draws from its own stream so that it does not shift when the scale draw
-    // changes its use of random numbers.
-    SeededRandom random(config.run.seed ^ 0x9E3779B97F4A7C15ull);
-    const Real radius = 0.5 * sample.diameter;
-    const std::vector<ClumpPose> poses = depositInCylinder(shapes, radius, random);
-    progress(fmt::format("[sample] {} clumps deposited in the cylinder ({:.1f} s)", poses.size(),
-                         std::chrono::duration<double>(Clock::now() - start).count()));
-
+    PreparationState state;
     PreparedSample result;
-    result.sim = std::make_unique<Simulation>(runSettings(config.run));
-    Simulation& sim = *result.sim;
-    for (const MaterialConfig& m : config.materials)
-        sim.addMaterial(toMaterial(m));
-    for (std::size_t i = 0; i < shapes.size(); ++i) {
-        sim.addBody(placeClump(shapes[i], density, poses[i].position, poses[i].orientation,
-                               particles.material));
-        report.mass += density * shapes[i].volume;
-        for (const Sphere& s : shapes[i].spheres) {
-            const Real top = (poses[i].position + poses[i].orientation * s.centre).z() + s.radius;
-            report.depositedHeight = std::max(report.depositedHeight, top);
-        }
+    const bool resumed = checkpoint.resume && !checkpoint.file.empty() &&
+                         std::filesystem::exists(checkpoint.file);
+    if (resumed) {
+        result = resumePreparation(checkpoint.file, runSettings(config.run).threads, state);
+        progress(fmt::format("[sample] resumed from {} (step {}, t = {:.4f} s)",
+                             checkpoint.file.string(), result.sim->stepCount(),
+                             result.sim->time()));
+    } else {
+        result = placeClumps(config, unit, scales, state, progress);
     }
-    report.count = shapes.size();
-    result.cell = addTriaxialCell(sim, radius, report.depositedHeight + kPlatenGap,
-                                  config.cell.membraneAround, config.cell.membraneRows,
-                                  config.cell.platenMaterial, config.cell.membraneMaterial);
-    progress(fmt::format("[sample] {} spheres, time step {:.3g} s, deposited height {:.4f} m",
-                         sim.spheres().size(), sim.timeStep(), report.depositedHeight));
+    Simulation& sim = *result.sim;
+    report.mass = state.mass;
+    report.count = state.count;
+    report.depositedHeight = state.depositedHeight;
 
-    PhaseRunner phases(result, progress);
+    // Wall time counts the runs before a resume too.
+    const Clock::time_point origin =
+        start - std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(state.wallSeconds));
+    PhaseRunner phases(result, state, checkpoint, origin, progress);
     const Real friction = config.materials[particles.material].friction;
-    sim.setGravity(Vec3(0, 0, -sample.gravity));
-    // Undamped gravity keeps a resting clump chattering at ±α·mg, so the sample would never
-    // come to rest; damped, the deposit settles exactly (docs/sample-preparation.md).
-    sim.setDampGravity(true);
-    sim.setFriction(particles.material, sample.depositionFriction.value_or(friction));
-    phases.settle("deposition", sample.restRatio, sample.maxSettleTime);
+    if (!resumed) {
+        sim.setGravity(Vec3(0, 0, -sample.gravity));
+        // Undamped gravity keeps a resting clump chattering at ±α·mg, so the sample would
+        // never come to rest; damped, the deposit settles exactly (docs/sample-preparation.md).
+        sim.setDampGravity(true);
+        sim.setFriction(particles.material, sample.depositionFriction.value_or(friction));
+    }
+    phases.settle(kDeposition, "deposition", sample.restRatio, sample.maxSettleTime);
+    // The particles' own friction comes back once compaction is over (a resumed preparation
+    // past it has it in its checkpoint).
+    const bool compacted = state.phase > kCompaction;
     phases.compact(sample.height, sample.platenSpeed, sample.seatingStress, sample.maxSettleTime);
-    sim.setFriction(particles.material, friction);
-    phases.settle("settling at full friction", sample.restRatio, sample.maxSettleTime);
+    if (!compacted) sim.setFriction(particles.material, friction);
+    phases.settle(kFullFriction, "settling at full friction", sample.restRatio,
+                  sample.maxSettleTime);
     report.height = cellHeight(sim, result.cell);
     report.porosity = 1 - solidVolume(sim) / enclosedVolume(sim, result.cell);
     report.coordination = coordinationNumber(sim);
@@ -233,8 +361,9 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     sim.setDampGravity(false);
     report.simulatedTime = sim.time();
     report.steps = sim.stepCount();
-    report.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    report.wallSeconds = std::chrono::duration<double>(Clock::now() - origin).count();
     result.report = report;
+    if (!checkpoint.file.empty()) std::filesystem::remove(checkpoint.file);
     return result;
 }
 

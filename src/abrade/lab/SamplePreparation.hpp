@@ -9,6 +9,7 @@
 #include "abrade/sim/Simulation.hpp"
 
 #include <functional>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -58,6 +59,16 @@ inline constexpr std::string_view kSampleFolder = "sample";
 /// Receives one line of progress text at a time (for stderr or a log).
 using ProgressSink = std::function<void(const std::string&)>;
 
+/// Where an interrupted sample preparation is saved and continued from.
+struct PreparationCheckpoint {
+    /// The checkpoint file; empty: none.
+    std::filesystem::path file;
+    /// Steps between two checkpoints, >= 1.
+    std::int64_t interval = 100000;
+    /// Continue from `file` when it exists.
+    bool resume = false;
+};
+
 /// The SimulationSettings of an experiment's [run] section (threads: all cores when unset).
 SimulationSettings runSettings(const RunConfig& run);
 
@@ -70,7 +81,13 @@ SimulationSettings runSettings(const RunConfig& run);
 /// the sample come to rest. Throws InputError for a bad template or grading, NumericalError
 /// if a phase does not reach rest within `sample.maxSettleTime`, and a StageFault naming the
 /// phase, with the sample, for a NumericalFault (lab/StageFault.hpp).
-PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress);
+///
+/// With `checkpoint.file` set, the preparation writes its state there every
+/// `checkpoint.interval` steps (engine, cell and section "lab.preparation": the phase and its
+/// time limit), and with `checkpoint.resume` it continues from that file when there is one,
+/// bit for bit as if it had not stopped. The file is removed once the sample is made.
+PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress,
+                             const PreparationCheckpoint& checkpoint = {});
 
 /// The largest |net force| / weight of a free body (gravity must be on): 0 when every clump
 /// rests, 1 for one in free fall.

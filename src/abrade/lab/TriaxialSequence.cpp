@@ -86,6 +86,10 @@ std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out) {
     return out / kSampleFolder / "sample.ckpt";
 }
 
+std::filesystem::path preparationCheckpointPath(const std::filesystem::path& out) {
+    return out / kSampleFolder / "preparation.ckpt";
+}
+
 std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
                                           const IsotropicStageConfig& stage) {
     return series.folder / (stage.name + ".ckpt");
@@ -106,7 +110,10 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
         progress(fmt::format("[sample] resumed from {}", sampleFile.string()));
         return;
     }
-    PreparedSample sample = prepareSample(config, progress);
+    PreparedSample sample = prepareSample(
+        config, progress,
+        PreparationCheckpoint{preparationCheckpointPath(out), config.output.checkpointInterval,
+                              resume});
     std::filesystem::create_directories(sampleFile.parent_path());
     saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
     writeGradingCsv(out / kSampleFolder / "grading.csv", sample.report.grading);

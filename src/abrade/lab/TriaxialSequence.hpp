@@ -38,14 +38,17 @@ WallView cellWallView(const Simulation& sim, const TriaxialCell& cell);
 
 /// OUT/sample/sample.ckpt.
 std::filesystem::path sampleCheckpointPath(const std::filesystem::path& out);
+/// OUT/sample/preparation.ckpt: the checkpoint of a sample being made.
+std::filesystem::path preparationCheckpointPath(const std::filesystem::path& out);
 /// SERIES/<stage>.ckpt.
 std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
                                           const IsotropicStageConfig& stage);
 /// SERIES/<test>/series.csv: the complete series of a test.
 std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTestConfig& test);
 
-/// Makes the sample (OUT/sample/: checkpoint, report, grading, VTK). With `resume`, a
-/// sample checkpoint already on disk is kept instead.
+/// Makes the sample (OUT/sample/: checkpoint, report, grading, VTK), writing
+/// preparation.ckpt every output.checkpointInterval steps meanwhile. With `resume`, a sample
+/// checkpoint already on disk is kept instead, and a preparation checkpoint is continued.
 void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
                          bool resume, const ProgressSink& progress);
 
