@@ -1,7 +1,7 @@
 # A fast subset of the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer, built
 # with clang in the fuzz build beside the fuzz targets (scripts/sanitize.sh; CI runs it while
 # the fuzzers run, docs/reliability.md): the parsers, the checkpoints, the contact kernels, the
-# wear geometry and the state check. The parsers' objects are the fuzz targets' own
+# wear geometry, the wear model in a running simulation and the state check. The parsers' objects are the fuzz targets' own
 # (abrade_parsers, ASan + UBSan already); the engine sources they need are compiled here
 # with the same sanitizers, without the fuzzer's coverage. Every test is labelled `sanitize`.
 # scripts/sanitize.sh sets ASAN_OPTIONS, UBSAN_OPTIONS and OMP_WAIT_POLICY for the run.
@@ -32,6 +32,8 @@ add_library(abrade_sanitized_engine STATIC
   ${ABRADE_SRC}/sim/Simulation.cpp
   ${ABRADE_SRC}/sim/SimulationCheckpoint.cpp
   ${ABRADE_SRC}/sim/StateCheck.cpp
+  ${ABRADE_SRC}/sim/WearStage.cpp
+  ${ABRADE_SRC}/wear/ClumpWear.cpp
   ${ABRADE_SRC}/wear/ExposedShell.cpp
   ${ABRADE_SRC}/wear/RemovedRegion.cpp
   ${ABRADE_SRC}/wear/SphereRecession.cpp)
@@ -69,6 +71,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/shape/SolidFixtures.cpp
   ${ABRADE_UNIT}/sim/SimulationCheckpointTest.cpp
   ${ABRADE_UNIT}/sim/StateCheckTest.cpp
+  ${ABRADE_UNIT}/wear/ClumpWearTest.cpp
   ${ABRADE_UNIT}/wear/RemovedRegionTest.cpp
   ${ABRADE_UNIT}/wear/SphereRecessionTest.cpp)
 target_link_libraries(abrade_sanitized_tests PRIVATE abrade_sanitized_engine abrade_parsers
