@@ -285,8 +285,7 @@ Real solidVolume(const Simulation& sim) {
     const BodyStore& bodies = sim.bodies();
     Real volume = 0;
     for (std::size_t b = 0; b < bodies.size(); ++b) {
-        const MaterialId m = sim.sphereMaterials()[std::size_t(bodies.firstSphere[b])];
-        volume += bodies.mass[b] / sim.materials()[m].density;
+        volume += bodies.mass[b] / sim.bodyDensity(BodyId(b));
     }
     return volume;
 }

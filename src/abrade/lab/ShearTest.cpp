@@ -20,7 +20,7 @@ Real meanDiameter(const Simulation& sim) {
     const BodyStore& b = sim.bodies();
     Real sum = 0;
     for (std::size_t i = 0; i < b.size(); ++i) {
-        const Real density = sim.materials()[sim.sphereMaterials()[b.firstSphere[i]]].density;
+        const Real density = sim.bodyDensity(BodyId(i));
         sum += std::cbrt(6 * b.mass[i] / (std::numbers::pi * density));
     }
     return b.size() == 0 ? 0 : sum / Real(b.size());
@@ -124,7 +124,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         state.lostAtStart = wear.massLostPercent(sim);
     }
     const ShearGauge gauge(cell, pressure, wear, state,
-                           sim.materials()[sim.sphereMaterials()[0]].density);
+                           sim.bodyDensity(0));
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
     const std::int64_t firstStep = sim.stepCount();

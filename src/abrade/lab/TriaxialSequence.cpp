@@ -35,9 +35,7 @@ void writeParticleWear(const Simulation& sim, const ClumpWear& wear,
     CsvSeries file(path, {"body", "initial_volume", "volume", "volume_lost_pct", "events"});
     const BodyStore& b = sim.bodies();
     for (std::size_t i = 0; i < b.size(); ++i) {
-        const Real density =
-            sim.materials()[std::size_t(sim.sphereMaterials()[std::size_t(b.firstSphere[i])])]
-                .density;
+        const Real density = sim.bodyDensity(BodyId(i));
         const Real initial = wear.initialMass(BodyId(i)) / density, now = b.mass[i] / density;
         file.addRow(std::vector<double>{double(i), initial, now, 100 * (initial - now) / initial,
                                         double(wear.events(BodyId(i)))});

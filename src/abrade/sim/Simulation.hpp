@@ -133,6 +133,13 @@ public:
     /// The (sphere, mesh) candidate groups and the mesh contacts of the last step.
     const MeshContactList& meshContacts() const { return m_meshContacts; }
     const std::vector<Material>& materials() const { return m_materials; }
+    /// The density of body b's material, kg/m³ (a body is of one material). The id must be
+    /// valid.
+    Real bodyDensity(BodyId b) const {
+        return m_materials[std::size_t(
+                               m_spheres.material[std::size_t(m_bodies.firstSphere[std::size_t(b)])])]
+            .density;
+    }
     /// The friction coefficient μ of contacts between materials a and b (mixed as the law
     /// uses it). Ids must be valid.
     Real pairFriction(MaterialId a, MaterialId b) const { return pairParams(a, b).friction; }

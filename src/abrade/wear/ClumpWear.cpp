@@ -19,17 +19,12 @@ Real ballVolume(Real radius) {
     return (4.0 / 3.0) * std::numbers::pi * radius * radius * radius;
 }
 
-Real densityOf(const Simulation& sim, BodyId body) {
-    const SphereId first = sim.bodies().firstSphere[std::size_t(body)];
-    return sim.materials()[std::size_t(sim.sphereMaterials()[std::size_t(first)])].density;
-}
-
 /// A body's mass properties in its own (principal, centroidal) frame.
 MassProperties bodyFrameProperties(const Simulation& sim, BodyId body) {
     const BodyStore& b = sim.bodies();
     MassProperties props;
     props.mass = b.mass[std::size_t(body)];
-    props.volume = props.mass / densityOf(sim, body);
+    props.volume = props.mass / sim.bodyDensity(body);
     props.centroid = Vec3::Zero();
     props.inertia = b.principalInertia[std::size_t(body)].asDiagonal();
     props.principalMoments = b.principalInertia[std::size_t(body)];
@@ -124,7 +119,7 @@ ClumpWear::BodyChange ClumpWear::wearBody(const Simulation& sim, const SphereSto
     const BodyStore& b = sim.bodies();
     const SphereId first = b.firstSphere[std::size_t(body)];
     const std::size_t count = std::size_t(b.sphereCount[std::size_t(body)]);
-    const Real density = densityOf(sim, body);
+    const Real density = sim.bodyDensity(body);
     BodyChange change;
     change.body = body;
     change.props = bodyFrameProperties(sim, body);
@@ -251,7 +246,7 @@ Real ClumpWear::pendingMassPercent(const Simulation& sim) const {
     const auto bodies = sim.sphereBodies();
     Real mass = 0;
     for (std::size_t s = 0; s < m_pending.size(); ++s)
-        if (m_pending[s] != 0) mass += m_pending[s] * densityOf(sim, bodies[s]);
+        if (m_pending[s] != 0) mass += m_pending[s] * sim.bodyDensity(bodies[s]);
     return 100 * mass / m_initialTotalMass;
 }
 
