@@ -153,25 +153,31 @@ void Simulation::indexContacts() {
     for (std::size_t s = 0; s < m_spheres.size(); ++s)
         m_wallStart[s + 1] += m_wallStart[s];
 
-    std::vector<std::uint8_t> active(nBodies, 0);
+    // Every sphere in some candidate contact, in id order, hence grouped by body in body order.
+    std::vector<std::uint8_t> inContact(m_spheres.size(), 0);
     for (std::uint64_t key : m_sphereContacts.keys) {
-        active[m_spheres.body[keyFirst(key)]] = 1;
-        active[m_spheres.body[keySecond(key)]] = 1;
+        inContact[std::size_t(keyFirst(key))] = 1;
+        inContact[std::size_t(keySecond(key))] = 1;
     }
     for (std::uint64_t key : m_wallContacts.keys)
-        active[m_spheres.body[keyFirst(key)]] = 1;
+        inContact[std::size_t(keyFirst(key))] = 1;
     for (std::uint64_t key : m_meshContacts.groupKeys())
-        active[m_spheres.body[keyFirst(key)]] = 1;
+        inContact[std::size_t(keyFirst(key))] = 1;
     m_activeBodies.clear();
-    m_activeClumps.clear();
-    m_hasIdleClumps = false;
+    m_contactMembers.clear();
+    m_memberStart.assign(1, 0);
+    m_hasIdleMembers = false;
     for (std::size_t i = 0; i < nBodies; ++i) {
-        const bool lone = m_bodies.isLoneSphere[i];
-        if (active[i]) {
+        const SphereId first = m_bodies.firstSphere[i];
+        const std::int32_t count = m_bodies.sphereCount[i];
+        for (SphereId s = first; s < first + count; ++s)
+            if (inContact[std::size_t(s)]) m_contactMembers.push_back(s);
+        const std::int32_t members = std::int32_t(m_contactMembers.size()) - m_memberStart.back();
+        if (!m_bodies.isLoneSphere[i]) m_hasIdleMembers = m_hasIdleMembers || members < count;
+        if (members > 0) {
             m_activeBodies.push_back(BodyId(i));
-            if (!lone) m_activeClumps.push_back(BodyId(i));
+            m_memberStart.push_back(std::int32_t(m_contactMembers.size()));
         } else {
-            m_hasIdleClumps = m_hasIdleClumps || !lone;
             m_bodies.contactForce[i].setZero();
             m_bodies.contactTorque[i].setZero();
         }

@@ -219,10 +219,11 @@ void Simulation::reduceForces() {
     const Accumulator* wallLoads = m_wallLoads.data();
     parallelFor(m_settings.threads, nActive, [&](std::int64_t k) {
         const BodyId b = m_activeBodies[k];
-        const SphereId first = m_bodies.firstSphere[b];
         const Vec3& centre = m_bodies.position[b];
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-        for (SphereId s = first; s < first + m_bodies.sphereCount[b]; ++s) {
+        // Only contact members carry loads: the others would add exact zeros.
+        for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m) {
+            const SphereId s = m_contactMembers[std::size_t(m)];
             Accumulator acc = m_partitions.gather(s);
             // A sphere's wall contacts are contiguous: wall keys are sorted by sphere.
             for (std::int32_t k = m_wallStart[s]; k < m_wallStart[s + 1]; ++k) {

@@ -103,6 +103,18 @@ bool Simulation::integrateBodies() {
     return failed.load(std::memory_order_relaxed);
 }
 
+namespace {
+
+// Places member s of a clump at (x, v, ω) whose body→world rotation matrix is `rotation`.
+inline void placeMember(SphereStore& spheres, SphereId s, const Vec3& x, const Vec3& v,
+                        const Vec3& w, const Mat3& rotation) {
+    const Vec3 offset = rotation * spheres.localPosition[s];
+    spheres.geometry[s].position = x + offset;
+    spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
+}
+
+} // namespace
+
 void Simulation::placeMembers(std::int64_t i) {
     const BodyStore& b = m_bodies;
     const SphereId first = b.firstSphere[i];
@@ -115,20 +127,29 @@ void Simulation::placeMembers(std::int64_t i) {
         return;
     }
     const Mat3 rotation = b.orientation[i].toRotationMatrix();
-    for (SphereId s = first; s < first + b.sphereCount[i]; ++s) {
-        const Vec3 offset = rotation * m_spheres.localPosition[s];
-        m_spheres.geometry[s].position = x + offset;
-        m_spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
-    }
+    for (SphereId s = first; s < first + b.sphereCount[i]; ++s)
+        placeMember(m_spheres, s, x, v, w, rotation);
+}
+
+void Simulation::placeContactMembers(std::int64_t k) {
+    const BodyId i = m_activeBodies[k];
+    const BodyStore& b = m_bodies;
+    const Mat3 rotation = b.orientation[i].toRotationMatrix();
+    for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m)
+        placeMember(m_spheres, m_contactMembers[m], b.position[i], b.velocity[i],
+                    b.angularVelocity[i], rotation);
 }
 
 void Simulation::updateMemberSpheres() {
-    // Lone spheres were placed as they were integrated. Of the clumps, only those with
-    // candidate contacts need their members every step; the others are placed when the
-    // contact list is rebuilt or when someone reads the spheres.
-    const std::int64_t n = std::int64_t(m_activeClumps.size());
-    parallelFor(m_settings.threads, n, [&](std::int64_t k) { placeMembers(m_activeClumps[k]); });
-    m_spheresStale = m_hasIdleClumps;
+    // Lone spheres were placed as they were integrated. Of a clump, only the members in some
+    // candidate contact are needed every step (in a dense sample of 200-sphere clumps, a
+    // small part of them); the others are placed when the contact list is rebuilt or when
+    // someone reads the spheres.
+    const std::int64_t n = std::int64_t(m_activeBodies.size());
+    parallelFor(m_settings.threads, n, [&](std::int64_t k) {
+        if (!m_bodies.isLoneSphere[m_activeBodies[k]]) placeContactMembers(k);
+    });
+    m_spheresStale = m_hasIdleMembers;
 }
 
 void Simulation::placeAllMembers() {

@@ -171,6 +171,8 @@ private:
     /// Fills m_pairParams from m_materials.
     void mixPairParams();
     void placeMembers(std::int64_t body);
+    /// Places the contact members of active body m_activeBodies[k].
+    void placeContactMembers(std::int64_t k);
     void placeAllMembers();
     void prepare();
     void buildContacts();
@@ -219,9 +221,13 @@ private:
     /// consumeFrictionalWork, per sphere (half of each contact's work to each sphere), J.
     std::vector<Real> m_droppedWork;
     std::vector<BodyId> m_activeBodies; ///< bodies with candidate contacts (their loads reduced)
-    std::vector<BodyId> m_activeClumps; ///< active bodies of several spheres (members placed)
-    bool m_hasIdleClumps = false;       ///< some clump has no candidate contact
-    bool m_spheresStale = false;        ///< members of idle clumps lag their bodies
+    /// The contact members: spheres in some candidate contact (sphere, plane or mesh), in id
+    /// order; those of active body m_activeBodies[k] are [m_memberStart[k], m_memberStart[k+1]).
+    /// Only they are placed and reduced every step.
+    std::vector<SphereId> m_contactMembers;
+    std::vector<std::int32_t> m_memberStart;
+    bool m_hasIdleMembers = false; ///< some clump member is not a contact member
+    bool m_spheresStale = false;   ///< members that are not contact members lag their bodies
     MeshContactList m_meshContacts;     ///< (sphere, mesh) groups, sorted by sphere
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid

@@ -34,7 +34,7 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1768, "Simulation changed");
+static_assert(sizeof(Simulation) == 1792, "Simulation changed");
 #endif
 
 namespace {
