@@ -1,10 +1,13 @@
 /// `abrade bench CASE --state FILE --steps N --threads T`: the benchmark cases of
-/// shared/bench/README.md (B1, B1d, B2), same initial states and physics as the peers.
+/// shared/bench/README.md (B1, B1d, B2), same initial states and physics as the peers, and
+/// case `checkpoint`: the engine of any abrade checkpoint (a sample, a stage, a test midway)
+/// run on from its state, walls at their last velocities (servos are not part of the engine).
 /// Prints one JSON line; only the time-stepping loop is timed.
 
 #include "Commands.hpp"
 
 #include "abrade/io/BenchState.hpp"
+#include "abrade/io/CheckpointReader.hpp"
 #include "abrade/shape/ClumpTemplate.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
 #include "abrade/sim/Simulation.hpp"
@@ -27,7 +30,7 @@ struct BenchOptions {
     std::string statePath;
     long steps = 0;
     int threads = 1;
-    double skin = 0; ///< 0: the engine default (a tenth of the smallest radius)
+    double skin = 0; ///< 0: the engine default (SimulationSettings::skin), or the checkpoint's
 };
 
 SimulationSettings benchSettings(const BenchOptions& o) {
@@ -73,7 +76,12 @@ void addClumps(Simulation& sim, const BenchOptions& o, MaterialId material) {
     addBox(sim, state.boxSide, material);
 }
 
-void runBench(const BenchOptions& o) {
+Simulation benchSimulation(const BenchOptions& o) {
+    if (o.caseName == "checkpoint") {
+        Simulation sim = Simulation::restore(CheckpointReader(o.statePath), o.threads);
+        if (o.skin > 0) sim.setSkin(o.skin);
+        return sim;
+    }
     Simulation sim(benchSettings(o));
     const MaterialId granite =
         sim.addMaterial(Material{"granite", kShearModulus, kPoisson, kFriction, kDensity, false});
@@ -81,6 +89,11 @@ void runBench(const BenchOptions& o) {
         addClumps(sim, o, granite);
     else
         addSpheres(sim, o, granite);
+    return sim;
+}
+
+void runBench(const BenchOptions& o) {
+    Simulation sim = benchSimulation(o);
     sim.timeStep(); // set-up (first contact build) is not timed
 
     const auto start = std::chrono::steady_clock::now();
@@ -97,10 +110,11 @@ void runBench(const BenchOptions& o) {
     fmt::print("{{\"case\": \"{}\", \"n_bodies\": {}, \"n_spheres\": {}, \"threads\": {}, "
                "\"steps\": {}, \"wall_s\": {:.4f}, \"steps_per_s\": {:.1f}, "
                "\"particle_steps_per_s\": {:.4g}, \"contacts\": {}, \"wall_contacts\": {}, "
-               "\"mean_z\": {:.7g}, \"builds\": {}, \"candidates\": {}}}\n",
+               "\"mean_z\": {:.7g}, \"builds\": {}, \"candidates\": {}, \"skin\": {:.4g}}}\n",
                o.caseName, sim.bodies().size(), sim.spheres().size(), o.threads, o.steps, wall,
                double(o.steps) / wall, bodies * double(o.steps) / wall, st.sphereContacts,
-               st.wallContacts, meanZ, sim.buildCount(), sim.sphereContacts().size());
+               st.wallContacts, meanZ, sim.buildCount(), sim.sphereContacts().size(),
+               sim.settings().skin);
 }
 
 } // namespace
@@ -108,17 +122,18 @@ void runBench(const BenchOptions& o) {
 void registerBenchCommand(CLI::App& app) {
     auto options = std::make_shared<BenchOptions>();
     CLI::App* cmd = app.add_subcommand("bench", "Run a benchmark case of shared/bench");
-    cmd->add_option("case", options->caseName, "b1, b1d or b2")
+    cmd->add_option("case", options->caseName, "b1, b1d, b2, or checkpoint (any abrade .ckpt)")
         ->required()
-        ->check(CLI::IsMember({"b1", "b1d", "b2"}));
-    cmd->add_option("--state", options->statePath, "initial state file (.txt or .txt.gz)")
+        ->check(CLI::IsMember({"b1", "b1d", "b2", "checkpoint"}));
+    cmd->add_option("--state", options->statePath,
+                    "initial state file (.txt or .txt.gz; a .ckpt for case checkpoint)")
         ->required()
         ->check(CLI::ExistingFile);
     cmd->add_option("--steps", options->steps, "number of time steps")
         ->required()
         ->check(CLI::PositiveNumber);
     cmd->add_option("--threads", options->threads, "OpenMP threads")->check(CLI::PositiveNumber);
-    cmd->add_option("--skin", options->skin, "Verlet skin, m (default: 0.1 x smallest radius)")
+    cmd->add_option("--skin", options->skin, "Verlet skin, m (default: the engine's, or the checkpoint's)")
         ->check(CLI::PositiveNumber);
     cmd->callback([options] { runBench(*options); });
 }

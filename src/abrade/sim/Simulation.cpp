@@ -48,6 +48,12 @@ void Simulation::setDampGravity(bool damped) {
     m_settings.dampGravity = damped;
 }
 
+void Simulation::setSkin(Real skin) {
+    if (!(skin > 0 && std::isfinite(skin))) throw std::invalid_argument("skin must be finite and > 0");
+    m_settings.skin = skin;
+    m_prepared = false;
+}
+
 BodyId Simulation::addBody(const BodyDescription& d) {
     if (d.members.empty()) throw std::invalid_argument("a body needs at least one sphere");
     if (d.material < 0 || std::size_t(d.material) >= m_materials.size())
@@ -144,10 +150,16 @@ void Simulation::setPlaneVelocity(PlaneId plane, const Vec3& velocity) {
 
 void Simulation::prepare() {
     if (m_settings.skin <= 0) {
-        Real rmin = std::numeric_limits<Real>::infinity();
+        // A tenth of the median radius (docs/engine.md, "Verlet skin"): the members of a clump
+        // overlap, and its few tiny corner spheres would otherwise make the skin so thin that
+        // the list is rebuilt every few steps.
+        std::vector<Real> radii;
+        radii.reserve(m_spheres.size());
         for (const SphereGeometry& g : m_spheres.geometry)
-            rmin = std::min(rmin, g.radius);
-        m_settings.skin = std::isfinite(rmin) ? 0.1 * rmin : 1e-3;
+            if (g.radius > 0) radii.push_back(g.radius);
+        const auto middle = radii.begin() + std::ptrdiff_t(radii.size() / 2);
+        if (!radii.empty()) std::nth_element(radii.begin(), middle, radii.end());
+        m_settings.skin = radii.empty() ? 1e-3 : 0.1 * *middle;
     }
     buildContacts();
     if (m_dt == 0 || !m_settings.fixedTimeStep) updateTimeStep();

@@ -56,6 +56,9 @@ public:
     /// Sets SimulationSettings::dampGravity (sample preparation damps gravity so that the
     /// deposited sample can come to rest).
     void setDampGravity(bool damped);
+    /// Sets the Verlet skin, m (SimulationSettings::skin); the contact list is rebuilt before
+    /// the next step. Throws std::invalid_argument unless skin > 0 and finite.
+    void setSkin(Real skin);
     /// Adds a rigid body (a clump of member spheres) and returns its id.
     BodyId addBody(const BodyDescription& body);
     /// Adds a lone sphere body of the material's density.

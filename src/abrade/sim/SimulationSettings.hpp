@@ -16,7 +16,7 @@ struct SimulationSettings {
     /// its contact force α·mg is damped against the sign of a vanishing velocity. true (PFC's
     /// convention): rest is exact, a free fall runs at (1 − α) g. docs/engine.md.
     bool dampGravity = false;
-    Real skin = 0;                     ///< Verlet skin, m; 0: a tenth of the smallest sphere radius
+    Real skin = 0;                     ///< Verlet skin, m; 0: a tenth of the median sphere radius
     std::optional<Real> fixedTimeStep; ///< s; nullopt: automatic (physics.md §4)
     Real safetyFactor = 0.2;           ///< fraction of the critical step used when automatic
     int timeStepRecheckInterval = 100; ///< steps between re-estimates of the critical step

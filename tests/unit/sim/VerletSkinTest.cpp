@@ -1,0 +1,88 @@
+/// The Verlet skin (default and setSkin) and the contact members: the clump members that
+/// are placed every step, the others being placed when the spheres are read.
+
+#include "abrade/sim/Simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace abrade {
+namespace {
+
+Material granite() {
+    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
+}
+
+SimulationSettings fixedSkinAndStep(Real skin, Real dt) {
+    SimulationSettings settings;
+    settings.skin = skin;
+    settings.fixedTimeStep = dt;
+    return settings;
+}
+
+TEST(VerletSkin, DefaultIsATenthOfTheMedianSphereRadius) {
+    Simulation sim(SimulationSettings{});
+    const MaterialId m = sim.addMaterial(granite());
+    // Far apart, in an order that is not sorted: the median radius is 3 mm, the smallest 1 mm.
+    const Real radii[] = {4e-3, 100e-3, 1e-3, 3e-3, 2e-3};
+    for (int i = 0; i < 5; ++i)
+        sim.addSphere(Vec3(i * 1.0, 0, 0), radii[i], m);
+    sim.timeStep();
+    EXPECT_DOUBLE_EQ(sim.settings().skin, 0.1 * 3e-3);
+}
+
+TEST(VerletSkin, SetSkinRejectsBadValuesAndWidensTheCandidateList) {
+    Simulation sim(fixedSkinAndStep(1e-3, 1e-7));
+    const MaterialId m = sim.addMaterial(granite());
+    // Gap of 2 mm between the surfaces: beyond a 1 mm skin, within a 3 mm one.
+    sim.addSphere(Vec3(0, 0, 0), 0.01, m);
+    sim.addSphere(Vec3(0.022, 0, 0), 0.01, m);
+    sim.step();
+    EXPECT_EQ(sim.sphereContacts().size(), 0u);
+    EXPECT_THROW(sim.setSkin(0), std::invalid_argument);
+    EXPECT_THROW(sim.setSkin(std::numeric_limits<Real>::quiet_NaN()), std::invalid_argument);
+    sim.setSkin(3e-3);
+    sim.step();
+    EXPECT_EQ(sim.settings().skin, 3e-3);
+    EXPECT_EQ(sim.sphereContacts().size(), 1u);
+}
+
+// A spinning three-sphere clump whose bottom member alone is near the floor: only that member
+// is placed during the steps; reading the spheres places the other two where the body is.
+TEST(ContactMembers, MembersOutsideEveryContactArePlacedWhenTheSpheresAreRead) {
+    Simulation sim(fixedSkinAndStep(1e-3, 1e-6));
+    const MaterialId m = sim.addMaterial(granite());
+    sim.addPlane(Vec3::Zero(), Vec3(0, 0, 1), m);
+    BodyDescription clump;
+    clump.members = {Sphere{Vec3(0, 0, -0.02), 0.005}, Sphere{Vec3(0.02, 0, 0.01), 0.005},
+                     Sphere{Vec3(-0.02, 0, 0.01), 0.005}};
+    clump.mass = 0.01;
+    clump.principalInertia = Vec3(2e-6, 3e-6, 4e-6);
+    clump.position = Vec3(0, 0, 0.0255); // bottom member 0.5 mm above the floor
+    clump.angularVelocity = Vec3(0, 0, 3.0);
+    clump.material = m;
+    const BodyId body = sim.addBody(clump);
+    sim.run(500); // 1.5 mrad of turn: the list is not rebuilt
+    ASSERT_EQ(sim.buildCount(), 1);
+    ASSERT_EQ(sim.wallContacts().size(), 1u);
+    const SphereStore& spheres = sim.spheres();
+    const Vec3& x = sim.bodies().position[body];
+    const Quat& q = sim.bodies().orientation[body];
+    const Vec3& w = sim.bodies().angularVelocity[body];
+    EXPECT_GT(std::abs(q.z()), 1e-4); // the body has turned
+    for (int k = 0; k < 3; ++k) {
+        const Vec3 offset = q * clump.members[std::size_t(k)].centre;
+        EXPECT_LT((spheres.geometry[std::size_t(k)].position - (x + offset)).norm(), 1e-15) << k;
+        EXPECT_LT((spheres.motion[std::size_t(k)].velocity -
+                   (sim.bodies().velocity[body] + w.cross(offset)))
+                      .norm(),
+                  1e-15)
+            << k;
+    }
+}
+
+} // namespace
+} // namespace abrade
