@@ -77,7 +77,8 @@ public:
             while (true) {
                 m_sim.run(kCheckInterval);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
-                report(phase);
+                report(phase, fmt::format(", largest unbalanced {:.3g} of a weight (rest below {:.3g})",
+                                          ratio, restRatio));
                 if (ratio < restRatio) return finish(index);
                 maybeCheckpoint();
                 if (m_sim.time() > end)
@@ -159,16 +160,19 @@ private:
     }
 
     // The stats cost a pass over bodies and contacts: taken only when a line is printed.
-    void report(const std::string& phase) {
+    // `criterion` ends the line with what ends the phase.
+    void report(const std::string& phase, const std::string& criterion = {}) {
         const auto now = Clock::now();
         if (now - m_last < kProgressEvery) return;
         m_last = now;
         const SimulationStats stats = m_sim.stats();
-        m_progress(fmt::format("[sample] {}: t = {:.4f} s, step {} (dt {:.3g} s), unbalanced "
-                               "{:.3g}, kinetic {:.3g} J, height {:.4f} m, top stress {:.3g} Pa",
+        m_progress(fmt::format("[sample] {}: t = {:.4f} s, step {} (dt {:.3g} s), mean unbalanced "
+                               "{:.3g} of the mean contact force, kinetic {:.3g} J, height {:.4f} "
+                               "m, top stress {:.3g} Pa{}",
                                phase, m_sim.time(), m_sim.stepCount(), m_sim.currentTimeStep(),
                                stats.meanUnbalancedRatio, stats.kineticEnergy,
-                               cellHeight(m_sim, m_cell), platenStresses(m_sim, m_cell).second));
+                               cellHeight(m_sim, m_cell), platenStresses(m_sim, m_cell).second,
+                               criterion));
     }
 
     PreparedSample& m_sample;
