@@ -49,6 +49,9 @@ struct SampleConfig {
     Real diameter = 0.3;
     /// Target height of the sample between the platens (m), > 0.
     Real height = 0.45;
+    /// Random poses tried per clump when it is deposited (DepositionOptions::trials), >= 1;
+    /// more give a denser, lower deposit and a shorter settling.
+    int depositionTrials = 8;
     /// Gravitational acceleration during deposition (m/s², along −z), > 0.
     Real gravity = 9.81;
     /// Friction coefficient of the particles while they settle under gravity (reduced

@@ -111,7 +111,8 @@ SampleConfig parseSample(const TomlReader& root) {
     SampleConfig sample;
     const TomlReader section =
         root.table("sample", {"diameter", "height", "gravity", "deposition_friction",
-                              "platen_speed", "seating_stress", "rest_ratio", "max_settle_time"});
+                              "platen_speed", "seating_stress", "rest_ratio", "max_settle_time",
+                              "deposition_trials"});
     auto read = [&](std::string_view key, Real& value, const Interval& range) {
         value = section.optionalReal(key, range).value_or(value);
     };
@@ -124,6 +125,8 @@ SampleConfig parseSample(const TomlReader& root) {
     read("seating_stress", sample.seatingStress, Interval::positive());
     read("rest_ratio", sample.restRatio, kOpenFraction);
     read("max_settle_time", sample.maxSettleTime, Interval::positive());
+    if (const auto trials = section.optionalInteger("deposition_trials", 1, 100000))
+        sample.depositionTrials = int(*trials);
     return sample;
 }
 

@@ -219,7 +219,8 @@ PreparedSample placeClumps(const TriaxialExperimentConfig& config, const ClumpTe
     // changes its use of random numbers.
     SeededRandom random(config.run.seed ^ 0x9E3779B97F4A7C15ull);
     const Real radius = 0.5 * sample.diameter;
-    const std::vector<ClumpPose> poses = depositInCylinder(shapes, radius, random);
+    const std::vector<ClumpPose> poses = depositInCylinder(
+        shapes, radius, random, DepositionOptions{.trials = sample.depositionTrials});
     progress(fmt::format("[sample] {} clumps deposited in the cylinder ({:.1f} s)", poses.size(),
                          std::chrono::duration<double>(Clock::now() - start).count()));
 

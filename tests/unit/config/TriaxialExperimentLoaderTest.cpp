@@ -55,8 +55,12 @@ TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
     EXPECT_EQ(c.cell.platenMaterial, 0);
     EXPECT_EQ(c.cell.membraneMaterial, 0);
     EXPECT_EQ(c.run.damping, 0.7);
+    EXPECT_EQ(c.sample.depositionTrials, 8);
     EXPECT_TRUE(c.stages.empty());
     EXPECT_TRUE(c.tests.empty());
+    std::string trials = kMinimal;
+    trials.replace(trials.find("[sample]"), 8, "[sample]\ndeposition_trials = 128");
+    EXPECT_EQ(parse(trials).sample.depositionTrials, 128);
 }
 
 TEST(TriaxialExperimentLoader, ReadsStagesTestsAndACustomGrading) {
@@ -128,6 +132,7 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "key 'particles.material': expected a deformable material"},
         {"[sample]", "[sample]\ndiameter = -1", "key 'sample.diameter'"},
         {"[sample]", "[sample]\nrest_ratio = 1", "key 'sample.rest_ratio'"},
+        {"[sample]", "[sample]\ndeposition_trials = 0", "key 'sample.deposition_trials'"},
         {"[sample]", "[sample]\nheigth = 0.4", "heigth"},
         {"count = 700", "count = 700\ngrading = \"EN 13450\"", "key 'particles.grading'"},
         {"count = 700",

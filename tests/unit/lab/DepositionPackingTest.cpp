@@ -92,6 +92,23 @@ TEST(DepositionPacking, EveryClumpRestsOnTheFloorOrOnAnother) {
     }
 }
 
+// The lowest of more random poses: the same clumps make a lower deposit (with 40 clumps the
+// tops differ by far more than one clump's size would allow by chance).
+TEST(DepositionPacking, MoreTrialsMakeALowerDeposit) {
+    const std::vector<ClumpTemplate> shapes = ballastShapes(40, 3);
+    auto top = [&](int trials) {
+        SeededRandom random(7);
+        const std::vector<ClumpPose> poses =
+            depositInCylinder(shapes, 0.1, random, DepositionOptions{.trials = trials});
+        Real highest = 0;
+        for (const WorldSphere& s : worldSpheres(shapes, poses))
+            highest = std::max(highest, s.centre.z() + s.radius);
+        return highest;
+    };
+    const Real few = top(2), many = top(64);
+    EXPECT_LT(many, 0.85 * few) << "2 trials: " << few << " m, 64 trials: " << many << " m";
+}
+
 TEST(DepositionPacking, RefusesAClumpWiderThanTheCylinder) {
     const std::vector<ClumpTemplate> shapes = ballastShapes(1, 1);
     SeededRandom random(1);
