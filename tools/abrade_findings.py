@@ -1,5 +1,6 @@
 """The paper's findings (a)–(e) (issue 6) evaluated on a run: each gives its criterion, the
-numbers measured from the CSVs and a verdict. The criteria and why they were chosen are in
+numbers measured from the CSVs and a verdict, and for a finding not reproduced the likely
+reasons the same CSVs point to. The criteria and why they were chosen are in
 docs/plots-and-report.md; the thresholds are the constants below.
 """
 
@@ -24,6 +25,12 @@ EARLY_UNTIL = 0.02
 RATIO_TOLERANCE = 0.30
 # (d): the paper's bound on the total mass lost (% of the sample mass).
 MASS_LIMIT_PCT = 0.5
+# Reasons: a shear is quasi-static below this inertial number (physics.md §7).
+QUASI_STATIC_INERTIAL = 1e-3
+# Reasons: a difference of smoothed curves within this many times the scatter of the raw q/p
+# about its moving average is the noise of one sample (the ±4-point average divides the
+# scatter of independent points by 3).
+NOISE_FACTOR = 3
 
 
 def not_evaluated(missing):
@@ -40,6 +47,8 @@ class Finding:
     criterion: str
     verdict: str = ""
     numbers: list = field(default_factory=list)
+    # For a finding not reproduced: what in the data most likely explains it.
+    reasons: list = field(default_factory=list)
 
 
 def pct(value):
@@ -74,6 +83,65 @@ def by_pressure(run):
 def _largest_deviation(curves):
     mean = curves.mean(axis=0)
     return np.abs(curves - mean), mean
+
+
+def ratio_scatter(test):
+    """Rms scatter of the raw q/p about its ±4-point moving average beyond COMPARE_FROM, as a
+    fraction of the mean q/p there: the noise of the sample's force network."""
+    rows = test.axial >= COMPARE_FROM
+    if rows.sum() < 2:
+        rows = test.axial >= 0
+    raw = test.column("stress_ratio")[rows]
+    smooth = test.smoothed("stress_ratio")[rows]
+    return float(np.sqrt(np.mean((raw - smooth) ** 2)) / np.mean(smooth))
+
+
+def noise_reason(tests, deviation, what):
+    """Whether a relative `deviation` of smoothed q/p values of `tests` is within the noise."""
+    scatter = max(ratio_scatter(t) for t in tests)
+    times = deviation / scatter if scatter > 0 else float("inf")
+    if times <= NOISE_FACTOR:
+        return (f"noise of the sample: the raw q/p scatters by {scatter:.1%} (rms) about its "
+                f"moving average, and {what} of {deviation:.1%} is {times:.1f} times that; a "
+                f"larger sample, or several samples, would separate the curves from the noise")
+    return (f"not row-to-row noise: {what} of {deviation:.1%} is {times:.1f} times the "
+            f"{scatter:.1%} (rms) scatter of the raw q/p about its moving average, so the "
+            f"curves differ over many rows, as the fabrics of a sample of few particles do or "
+            f"as a real dependence on the pressure would")
+
+
+def rate_reason(tests):
+    """A reason when some test is not quasi-static (inertial number above the limit)."""
+    value, test = max(((float(np.max(t.column("inertial_number"))), t) for t in tests),
+                      key=lambda item: item[0])
+    if value <= QUASI_STATIC_INERTIAL:
+        return None
+    return (f"shear not quasi-static: the inertial number reaches {value:.2g} "
+            f"({test.series} {kpa(test)}), above {QUASI_STATIC_INERTIAL:g}, so the rate acts "
+            f"differently at each pressure (I falls as 1/√p′); a slower shear would tell")
+
+
+def fabric_reason(tests):
+    """The coordination numbers the tests start from: unequal fabrics after the isotropic
+    stages make a systematic difference that no abrasion explains."""
+    values = [float(t.column("coordination")[0]) for t in tests]
+    return ("different fabrics at the start of shear: coordination numbers "
+            + ", ".join(f"{c:.2f} at {kpa(t)}" for t, c in zip(tests, values))
+            + " (the sample was compressed further for each higher pressure)")
+
+
+def loss_reason(tests):
+    """The mass the tests lost: little loss cannot change the mechanics much."""
+    lost = [(float(t.column("mass_lost_pct")[-1]), t) for t in tests]
+    largest, test = max(lost, key=lambda item: item[0])
+    return (f"little wear to act: the largest mass lost by a worn test is {largest:.4f} % "
+            f"({test.series} {kpa(test)}, εa = {pct(test.axial[-1])}), against up to "
+            f"{MASS_LIMIT_PCT:g} % in the paper's tests")
+
+
+def add_reasons(finding, reasons):
+    """Keeps the reasons that apply (None: the diagnostic found nothing), each once."""
+    finding.reasons += [r for r in reasons if r and r not in finding.reasons]
 
 
 def finding_a(run):
@@ -112,6 +180,10 @@ def finding_a(run):
             f"{s.name}: εv largest deviation {pct(volume_dev[volume_worst])} "
             f"= {volume_relative:.1%} of the mean curve's excursion {pct(excursion)} "
             f"({kpa(s.tests[volume_worst[0]])} at εa = {pct(grid[volume_worst[1]])})")
+        if relative > SAME_TOLERANCE:
+            add_reasons(f, [noise_reason(s.tests, relative, "the largest q/p deviation")])
+        if relative > SAME_TOLERANCE or volume_relative > VOLUME_TOLERANCE:
+            add_reasons(f, [fabric_reason(s.tests), rate_reason(s.tests)])
         passed &= relative <= SAME_TOLERANCE and volume_relative <= VOLUME_TOLERANCE
     f.verdict = REPRODUCED if passed else NOT_REPRODUCED
     return f
@@ -139,7 +211,14 @@ def finding_b(run):
         f.numbers.append(f"{s.name} (k = {k_text(s.wear_coefficient)}): "
                          + ", ".join(f"{kpa(t)} {v:.3f}" for t, v in values))
         if s.wear_coefficient > 0:
-            evaluated.append(strictly_decreasing([v for _, v in values]))
+            decreasing = strictly_decreasing([v for _, v in values])
+            evaluated.append(decreasing)
+            if not decreasing:
+                early = [v for _, v in values]
+                spread = (max(early) - min(early)) / float(np.mean(early))
+                add_reasons(f, [noise_reason([t for t, _ in values], spread,
+                                             f"the spread of {s.name}'s early q/p"),
+                                loss_reason(s.tests), rate_reason(s.tests)])
     if not evaluated:
         f.verdict = not_evaluated(f"no k > 0 series with two tests reaching εa = "
                                   f"{pct(EARLY_UNTIL)}")
@@ -177,6 +256,15 @@ def finding_c(run):
                "k": "no σ3 run with two or more k"}
     if not all(all(c) for c in checks.values()):
         f.verdict = NOT_REPRODUCED
+        worn = [t for t in run.all_tests() if t.wear_coefficient > 0]
+        contracting = [t for t in run.all_tests() if min_volume_index(t) is None]
+        add_reasons(f, [loss_reason(worn) if worn else None,
+                        ("dilation not begun: " + ", ".join(
+                            f"{t.series} {kpa(t)}" for t in contracting)
+                         + " still contract at their last εa, so their net dilation is "
+                           "a contraction and ranks them by how far they got")
+                        if contracting else None,
+                        rate_reason(run.all_tests())])
     elif all(checks.values()):
         f.verdict = REPRODUCED
     else:
@@ -226,6 +314,17 @@ def finding_d(run):
                      f"εa = {pct(worst.axial[-1])})")
     within = all(abs(r / expected - 1) <= RATIO_TOLERANCE for r in ratios)
     f.verdict = REPRODUCED if within and total < MASS_LIMIT_PCT else NOT_REPRODUCED
+    if not within:
+        # Archard: mass lost = ρ k W, W the frictional work; the ratio of the losses over the
+        # ratio of the k is the ratio of the works.
+        works = ", ".join(f"{r / expected:.2f}" for r in ratios)
+        f.reasons.append(
+            f"different sliding: by Archard's law the loss is k times the frictional work, so "
+            f"the {high.name} tests did {works} times the frictional work of the {low.name} "
+            f"ones (σ3 in increasing order): wear changes how much the particles slide")
+    if total >= MASS_LIMIT_PCT:
+        f.reasons.append(f"wear too fast for this sample: {worst.series}/{worst.name} lost "
+                         f"{total:.4f} %, at or above the paper's {MASS_LIMIT_PCT:g} %")
     return f
 
 
@@ -256,6 +355,11 @@ def finding_e(run):
         f.numbers.append(f"{s.name}: " + ", ".join(
             f"{kpa(t)} q/p {r:.3f} at εa = {pct(t.axial[i])}" for (t, i), r in
             zip(turned, ratios)) + f"; mean {mean:.3f}, largest deviation {spread:.1%}")
+        if spread > SAME_TOLERANCE:
+            add_reasons(f, [noise_reason([t for t, _ in turned], spread,
+                                         f"the largest deviation of {s.name}'s q/p at minimum "
+                                         f"volume"),
+                            rate_reason(s.tests)])
     if every:
         ratios, strains = zip(*every)
         f.numbers.append(f"paper: q/p about 1.2 at εa = 3.5–4 %; this run: q/p {min(ratios):.3f}"

@@ -185,8 +185,9 @@ def finding_lines(finding):
              f"Criterion: {finding.criterion}.", ""]
     lines += [f"- {n}" for n in finding.numbers]
     if finding.verdict == NOT_REPRODUCED:
-        lines += ["", "> Interpretation (for the engineer to write; the numbers above are "
-                      "all the data say): _none yet_"]
+        lines += ["", "Likely reasons, from the same CSVs:" if finding.reasons else
+                  "Likely reasons: none that the CSVs show."]
+        lines += [f"- {r}" for r in finding.reasons]
     return lines + [""]
 
 

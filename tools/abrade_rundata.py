@@ -15,7 +15,7 @@ import numpy as np
 
 # The columns this tool reads, by name (series.csv may carry more, in any order).
 REQUIRED_COLUMNS = ("axial_strain", "volumetric_strain", "stress_ratio", "sin_phi_mob",
-                    "mass_lost_pct")
+                    "coordination", "inertial_number", "mass_lost_pct")
 
 # The paper's moving average: ± 4 neighbouring data points (a centred window of 9).
 HALF_WINDOW = 4

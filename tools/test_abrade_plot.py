@@ -36,7 +36,7 @@ STEP = 0.0005
 
 
 def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, mass=0.0,
-                noise=0.0, seed=1):
+                noise=0.0, seed=1, inertial=1e-4, coordination=5.0):
     """The rows of one synthetic series.csv, with uniform multiplicative noise ±noise."""
     rng = np.random.default_rng(seed)
     axial = STEP * np.arange(int(round(END / STEP)) + 1)
@@ -47,7 +47,8 @@ def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, ma
     q = ratio * p
     sin_phi = q / (q + 2 * pressure)
     lost = mass * axial / END
-    return [(a, v, pressure + qq, pressure, qq, pp, r, s, 5.0, 1e-3, 1e-4, m, pressure, 0.1 * a)
+    return [(a, v, pressure + qq, pressure, qq, pp, r, s, coordination, 1e-3, inertial, m,
+             pressure, 0.1 * a)
             for a, v, qq, pp, r, s, m in zip(axial, volume, q, p, ratio, sin_phi, lost)]
 
 
@@ -182,7 +183,38 @@ class FindingsNotReproduced(unittest.TestCase):
         self.assertEqual(verdict(report, "a"), "not reproduced")
         # The largest deviation is 0.15/1.5 = 10 % of the mean, at 30 or 120 kPa.
         self.assertRegex(report, r"q/p largest deviation (9|10|11)\.\d% of the mean")
-        self.assertIn("Interpretation (for the engineer", report)
+        # Uniform ±3 % noise scatters by 3 %/√3 = 1.7 % rms (a little less about the moving
+        # average): a 10 % deviation is about 6 times that, more than the noise.
+        reasons = report.split("### (a)")[1].split("###")[0].split("Likely reasons")[1]
+        self.assertRegex(reasons, r"not row-to-row noise: the largest q/p deviation of "
+                                  r"(9|10|11)\.\d% is [5-7]\.\d times the 1\.[5-8]% \(rms\)")
+        self.assertIn("coordination numbers 5.00 at 30 kPa, 5.00 at 60 kPa, 5.00 at 120 kPa",
+                      reasons)
+        self.assertNotIn("inertial number", reasons)
+
+    def test_k0_deviation_within_the_noise_and_a_fast_shear(self):
+        series = paper_like()
+        series["k0"] = (0.0, {f"p{p / 1e3:g}": (p, series_rows(
+            p, amplitude=a, noise=0.3, seed=i, inertial=2e-3 / (i + 1)))
+            for i, (p, a) in enumerate(zip(PRESSURES, (1.4, 1.5, 1.6)))})
+        write_run(self.folder, series)
+        report = report_only(self.folder)
+        self.assertEqual(verdict(report, "a"), "not reproduced")
+        reasons = report.split("### (a)")[1].split("###")[0].split("Likely reasons")[1]
+        # ±30 % uniform noise: 17 % rms, more than any deviation of the smoothed curves.
+        self.assertRegex(reasons, r"noise of the sample: the raw q/p scatters by 1[5-8]\.\d%")
+        self.assertIn("the inertial number reaches 0.002 (k0 30 kPa), above 0.001", reasons)
+
+    def test_mass_ratio_off_gives_the_ratio_of_frictional_works(self):
+        series = paper_like()
+        k, tests = series["k1e-07"]
+        series["k1e-07"] = (k, {n: (p, [row[:11] + (row[11] / 2,) + row[12:] for row in rows])
+                                for n, (p, rows) in tests.items()})
+        write_run(self.folder, series)
+        report = report_only(self.folder)
+        self.assertEqual(verdict(report, "d"), "not reproduced")
+        self.assertIn("the k1e-07 tests did 0.50, 0.50, 0.50 times the frictional work of the "
+                      "k1e-08 ones", report)
 
     def test_steeper_early_curve_and_more_dilation_at_higher_pressure(self):
         series = paper_like()
@@ -194,6 +226,9 @@ class FindingsNotReproduced(unittest.TestCase):
         report = report_only(self.folder)
         self.assertEqual(verdict(report, "b"), "not reproduced")
         self.assertEqual(verdict(report, "c"), "not reproduced")
+        # The k = 1e-8 tests lost 0.02–0.03 %: that is named as a likely reason.
+        section = report.split("### (b)")[1].split("###")[0]
+        self.assertRegex(section, r"largest mass lost by a worn test is 0\.0[23]\d+ %")
 
     def test_missing_series_and_csv(self):
         series = paper_like()
