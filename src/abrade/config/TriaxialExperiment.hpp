@@ -64,8 +64,13 @@ struct SampleConfig {
     /// The compaction stops early when the top platen carries this stress (Pa), > 0.
     Real seatingStress = 10e3;
     /// A settling phase ends when every clump's unbalanced force is below this fraction of
-    /// its weight, in (0, 1).
+    /// its weight, in (0, 1)...
     Real restRatio = 0.05;
+    /// ... or, if set, when the clumps' kinetic speed √(2 E_k / M) (E_k translational and
+    /// rotational, M their mass) falls below this (m/s), > 0. Stiff rock chatters: its contact
+    /// forces swing by more than a weight at speeds of millimetres per second
+    /// (docs/sample-preparation.md).
+    std::optional<Real> restSpeed;
     /// Longest simulated time allowed for each settling phase (s), > 0; a sample that does
     /// not come to rest by then is an error, not a silent result.
     Real maxSettleTime = 3.0;

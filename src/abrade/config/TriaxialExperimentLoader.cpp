@@ -112,7 +112,7 @@ SampleConfig parseSample(const TomlReader& root) {
     const TomlReader section =
         root.table("sample", {"diameter", "height", "gravity", "deposition_friction",
                               "platen_speed", "seating_stress", "rest_ratio", "max_settle_time",
-                              "deposition_trials"});
+                              "deposition_trials", "rest_speed"});
     auto read = [&](std::string_view key, Real& value, const Interval& range) {
         value = section.optionalReal(key, range).value_or(value);
     };
@@ -125,6 +125,7 @@ SampleConfig parseSample(const TomlReader& root) {
     read("seating_stress", sample.seatingStress, Interval::positive());
     read("rest_ratio", sample.restRatio, kOpenFraction);
     read("max_settle_time", sample.maxSettleTime, Interval::positive());
+    sample.restSpeed = section.optionalReal("rest_speed", Interval::positive());
     if (const auto trials = section.optionalInteger("deposition_trials", 1, 100000))
         sample.depositionTrials = int(*trials);
     return sample;

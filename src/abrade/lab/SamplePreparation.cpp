@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <thread>
 
 namespace abrade {
@@ -35,11 +36,13 @@ constexpr std::string_view kPreparationSection = "lab.preparation";
 /// The phases of the preparation, in order.
 enum Phase : std::int32_t { kDeposition = 0, kCompaction = 1, kFullFriction = 2, kDone = 3 };
 
-/// Where the preparation is: the phase, its end in simulated time, whether the platen has
-/// touched the sample (compaction), and the report's figures of the placement.
+/// Where the preparation is: the phase, when it began in simulated time (its time limit is
+/// counted from there, so a preparation resumed with a raised sample.max_settle_time gets the
+/// new limit), whether the platen has touched the sample (compaction), and the report's
+/// figures of the placement.
 struct PreparationState {
     std::int32_t phase = kDeposition;
-    Real phaseEnd = -1; ///< < 0: the phase has not started
+    Real phaseStart = -1; ///< s; < 0: the phase has not started
     bool touching = false;
     Real mass = 0, depositedHeight = 0, wallSeconds = 0;
     std::uint64_t count = 0;
@@ -47,7 +50,7 @@ struct PreparationState {
 
 template <class Archive, class State> void preparationFields(Archive& a, State& p) {
     a(p.phase);
-    a(p.phaseEnd);
+    a(p.phaseStart);
     a(p.touching);
     a(p.mass);
     a(p.depositedHeight);
@@ -66,27 +69,37 @@ public:
           m_checkpoint(checkpoint), m_start(start), m_progress(progress),
           m_nextCheckpoint((m_sim.stepCount() / checkpoint.interval + 1) * checkpoint.interval) {}
 
-    /// Steps until every clump is at rest under gravity: its unbalanced force below
-    /// `restRatio` × its weight. (The mean ratio to the mean contact force is not enough: a
-    /// seated platen loads the contacts so much that a clump still falling hardly counts.)
-    /// NumericalError after `maxTime` of simulated time. Nothing if `phase` is already done.
-    void settle(Phase index, const std::string& phase, Real restRatio, Real maxTime) {
-        if (!begin(index, maxTime)) return;
+    /// Steps until the sample is at rest under gravity: every clump's unbalanced force below
+    /// `sample.restRatio` × its weight, or the clumps' kinetic speed below `sample.restSpeed`
+    /// if that is set. (The mean ratio to the mean contact force is not enough: a seated
+    /// platen loads the contacts so much that a clump still falling hardly counts.)
+    /// NumericalError after `sample.maxSettleTime` of simulated time. Nothing if `phase` is
+    /// already done.
+    void settle(Phase index, const std::string& phase, const SampleConfig& sample) {
+        if (!begin(index)) return;
         inPhase(phase, [&] {
-            const Real end = m_state.phaseEnd;
+            const Real end = m_state.phaseStart + sample.maxSettleTime;
             while (true) {
                 m_sim.run(kCheckInterval);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
-                report(phase, fmt::format(", largest unbalanced {:.3g} of a weight (rest below {:.3g})",
-                                          ratio, restRatio));
-                if (ratio < restRatio) return finish(index);
+                const Real speed = kineticSpeed(m_sim);
+                const std::string criterion =
+                    sample.restSpeed
+                        ? fmt::format("largest unbalanced {:.3g} of a weight, kinetic speed {:.3g} "
+                                      "m/s (rest below {:.3g} or {:.3g} m/s)",
+                                      ratio, speed, sample.restRatio, *sample.restSpeed)
+                        : fmt::format("largest unbalanced {:.3g} of a weight (rest below {:.3g})",
+                                      ratio, sample.restRatio);
+                report(phase, ", " + criterion);
+                if (ratio < sample.restRatio || (sample.restSpeed && speed < *sample.restSpeed))
+                    return finish(index);
                 maybeCheckpoint();
                 if (m_sim.time() > end)
                     throw NumericalError(fmt::format(
                         "sample preparation, {}: the sample did not come to rest within {:.3g} s "
-                        "of simulated time (largest unbalanced force {:.3g} of a clump's weight, "
-                        "expected < {:.3g}); raise sample.max_settle_time or sample.rest_ratio",
-                        phase, maxTime, ratio, restRatio));
+                        "of simulated time ({}); raise sample.max_settle_time, sample.rest_ratio "
+                        "or sample.rest_speed",
+                        phase, sample.maxSettleTime, criterion));
             }
         });
     }
@@ -95,10 +108,10 @@ public:
     /// the platen carries `seatingStress`; it approaches at kApproachFactor × speed until it
     /// first touches, so a sample already shorter than `height` is still seated.
     void compact(Real height, Real speed, Real seatingStress, Real maxTime) {
-        const bool fresh = m_state.phase == kCompaction && m_state.phaseEnd < 0;
-        if (!begin(kCompaction, maxTime)) return;
+        const bool fresh = m_state.phase == kCompaction && m_state.phaseStart < 0;
+        if (!begin(kCompaction)) return;
         inPhase("compaction", [&] {
-            const Real end = m_state.phaseEnd;
+            const Real end = m_state.phaseStart + maxTime;
             bool& touching = m_state.touching;
             if (fresh) setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
             while (true) {
@@ -137,14 +150,14 @@ public:
 
 private:
     // Whether phase `index` is to run (not done yet); starts its clock when it is new.
-    bool begin(Phase index, Real maxTime) {
+    bool begin(Phase index) {
         if (m_state.phase > index) return false;
-        if (m_state.phaseEnd < 0) m_state.phaseEnd = m_sim.time() + maxTime;
+        if (m_state.phaseStart < 0) m_state.phaseStart = m_sim.time();
         return true;
     }
     void finish(Phase index) {
         m_state.phase = index + 1;
-        m_state.phaseEnd = -1;
+        m_state.phaseStart = -1;
         m_state.touching = false;
     }
     // Every checkpoint.interval steps, at a check (where a resumed preparation goes on).
@@ -271,6 +284,11 @@ Real largestUnbalancedOverWeight(const Simulation& sim) {
     return largest;
 }
 
+Real kineticSpeed(const Simulation& sim) {
+    const Real mass = std::accumulate(sim.bodies().mass.begin(), sim.bodies().mass.end(), Real(0));
+    return mass > 0 ? std::sqrt(2 * sim.stats().kineticEnergy / mass) : 0;
+}
+
 Real coordinationNumber(const Simulation& sim) {
     const ContactSet& contacts = sim.sphereContacts();
     const std::span<const BodyId> body = sim.sphereBodies();
@@ -345,14 +363,13 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
         sim.setDampGravity(true);
         sim.setFriction(particles.material, sample.depositionFriction.value_or(friction));
     }
-    phases.settle(kDeposition, "deposition", sample.restRatio, sample.maxSettleTime);
+    phases.settle(kDeposition, "deposition", sample);
     // The particles' own friction comes back once compaction is over (a resumed preparation
     // past it has it in its checkpoint).
     const bool compacted = state.phase > kCompaction;
     phases.compact(sample.height, sample.platenSpeed, sample.seatingStress, sample.maxSettleTime);
     if (!compacted) sim.setFriction(particles.material, friction);
-    phases.settle(kFullFriction, "settling at full friction", sample.restRatio,
-                  sample.maxSettleTime);
+    phases.settle(kFullFriction, "settling at full friction", sample);
     report.height = cellHeight(sim, result.cell);
     report.porosity = 1 - solidVolume(sim) / enclosedVolume(sim, result.cell);
     report.coordination = coordinationNumber(sim);

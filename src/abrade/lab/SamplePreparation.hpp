@@ -93,6 +93,10 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
 /// rests, 1 for one in free fall.
 Real largestUnbalancedOverWeight(const Simulation& sim);
 
+/// The bodies' kinetic speed √(2 E_k / M), m/s: E_k their kinetic energy (translation and
+/// rotation), M their total mass; 0 without bodies.
+Real kineticSpeed(const Simulation& sim);
+
 /// Mean number of contacts per clump: 2 × (pairs of clumps with at least one overlapping
 /// sphere contact) / (number of bodies). Walls are not counted.
 Real coordinationNumber(const Simulation& sim);

@@ -61,6 +61,10 @@ TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
     std::string trials = kMinimal;
     trials.replace(trials.find("[sample]"), 8, "[sample]\ndeposition_trials = 128");
     EXPECT_EQ(parse(trials).sample.depositionTrials, 128);
+    EXPECT_FALSE(c.sample.restSpeed);
+    std::string speed = kMinimal;
+    speed.replace(speed.find("[sample]"), 8, "[sample]\nrest_speed = 0.01");
+    EXPECT_EQ(parse(speed).sample.restSpeed, 0.01);
 }
 
 TEST(TriaxialExperimentLoader, ReadsStagesTestsAndACustomGrading) {
@@ -133,6 +137,7 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
         {"[sample]", "[sample]\ndiameter = -1", "key 'sample.diameter'"},
         {"[sample]", "[sample]\nrest_ratio = 1", "key 'sample.rest_ratio'"},
         {"[sample]", "[sample]\ndeposition_trials = 0", "key 'sample.deposition_trials'"},
+        {"[sample]", "[sample]\nrest_speed = 0", "key 'sample.rest_speed'"},
         {"[sample]", "[sample]\nheigth = 0.4", "heigth"},
         {"count = 700", "count = 700\ngrading = \"EN 13450\"", "key 'particles.grading'"},
         {"count = 700",

@@ -4,6 +4,8 @@
 
 #include "abrade/lab/SamplePreparation.hpp"
 
+#include "abrade/core/Error.hpp"
+#include "abrade/io/CheckpointReader.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "unit/lab/SmallSample.hpp"
 
@@ -78,6 +80,70 @@ TEST(SamplePreparation, ASmallSampleSettlesInsideTheCellAndIsSeated) {
         EXPECT_GT(touches[b], 0) << "clump " << b << " touches nothing";
     EXPECT_GT(r.coordination, 0.5);
     EXPECT_NEAR(r.mass, solid * 2650, 1e-9 * r.mass);
+}
+
+TEST(SamplePreparation, KineticSpeedIsTheSpeedOfTheKineticEnergyOverTheMass) {
+    Simulation sim(SimulationSettings{});
+    const MaterialId m = sim.addMaterial(Material{"rock", 1e8, 0.25, 0.5, 2650, false});
+    // Equal spheres far apart: one at 2 m/s, one spinning at 100 rad/s.
+    sim.addSphere(Vec3(0, 0, 0), 0.01, m, Vec3(2, 0, 0));
+    BodyDescription spinning;
+    spinning.members = {Sphere{Vec3::Zero(), 0.01}};
+    spinning.mass = sim.bodies().mass[0];
+    spinning.principalInertia = Vec3::Constant(0.4 * spinning.mass * 1e-4);
+    spinning.position = Vec3(1, 0, 0);
+    spinning.angularVelocity = Vec3(0, 0, 100);
+    spinning.material = m;
+    sim.addBody(spinning);
+    const Real mass = spinning.mass, energy = 0.5 * mass * 4 + 0.5 * 0.4 * mass * 1e-4 * 1e4;
+    EXPECT_NEAR(kineticSpeed(sim), std::sqrt(2 * energy / (2 * mass)), 1e-12);
+}
+
+// With a force criterion no sample meets (1e-12 of a weight), the settling phases end on the
+// kinetic speed when it is set, and without it the preparation stops at the time limit.
+TEST(SamplePreparation, ASettlingPhaseEndsOnTheKineticSpeedWhenItIsSet) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "sample-rest-speed";
+    TriaxialExperimentConfig config = smallSample(folder);
+    config.sample.restRatio = 1e-12;
+    config.sample.maxSettleTime = 0.5;
+    EXPECT_THROW(
+        {
+            try {
+                prepareSample(config, [](const std::string&) {});
+            } catch (const NumericalError& e) {
+                EXPECT_NE(std::string(e.what()).find("sample.rest_speed"), std::string::npos)
+                    << e.what();
+                throw;
+            }
+        },
+        NumericalError);
+    config.sample.restSpeed = 0.05; // m/s: a settled deposit of these soft clumps goes below
+    const PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    EXPECT_GT(sample.report.unbalancedRatio, config.sample.restRatio);
+    EXPECT_LT(sample.report.simulatedTime, 3 * config.sample.maxSettleTime);
+}
+
+// The time limit of a phase counts from its start: a preparation stopped at the limit and
+// resumed with a raised sample.max_settle_time runs on to the new limit (as the error says).
+TEST(SamplePreparation, AResumedPreparationGetsARaisedTimeLimit) {
+    const std::filesystem::path folder =
+        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "sample-raised-limit";
+    std::filesystem::remove_all(folder);
+    TriaxialExperimentConfig config = smallSample(folder);
+    config.sample.restRatio = 1e-12; // never at rest
+    config.sample.maxSettleTime = 0.02;
+    const PreparationCheckpoint checkpoint{folder / "preparation.ckpt", 200, true};
+    auto savedTime = [&] {
+        return Simulation::restore(CheckpointReader(checkpoint.file), 1).time();
+    };
+    const auto quiet = [](const std::string&) {};
+    EXPECT_THROW(prepareSample(config, quiet, checkpoint), NumericalError);
+    const Real first = savedTime();
+    EXPECT_LE(first, 0.02 + 1e-3);
+    config.sample.maxSettleTime = 0.04;
+    EXPECT_THROW(prepareSample(config, quiet, checkpoint), NumericalError);
+    EXPECT_GT(savedTime(), 0.03) << "first stop at " << first << " s";
 }
 
 TEST(SamplePreparation, TheSampleCheckpointContinuesBitForBit) {
