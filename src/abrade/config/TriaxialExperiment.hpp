@@ -67,7 +67,8 @@ struct SampleConfig {
     /// its weight, in (0, 1)...
     Real restRatio = 0.05;
     /// ... or, if set, when the clumps' kinetic speed √(2 E_k / M) (E_k translational and
-    /// rotational, M their mass) falls below this (m/s), > 0. Stiff rock chatters: its contact
+    /// rotational, M their mass) falls below this (m/s), > 0, once the phase has lasted the
+    /// time the largest clump takes to fall its own size. Stiff rock chatters: its contact
     /// forces swing by more than a weight at speeds of millimetres per second
     /// (docs/sample-preparation.md).
     std::optional<Real> restSpeed;

@@ -82,6 +82,11 @@ public:
             while (true) {
                 m_sim.run(kCheckInterval);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
+                // Clumps start a phase slow without being at rest (a deposit starts its fall
+                // from rest): the speed counts once the largest clump could have fallen its
+                // own size.
+                const bool speedCounts =
+                    m_sim.time() - m_state.phaseStart >= fallTime(m_sim, sample.gravity);
                 const Real speed = kineticSpeed(m_sim);
                 const std::string criterion =
                     sample.restSpeed
@@ -91,7 +96,8 @@ public:
                         : fmt::format("largest unbalanced {:.3g} of a weight (rest below {:.3g})",
                                       ratio, sample.restRatio);
                 report(phase, ", " + criterion);
-                if (ratio < sample.restRatio || (sample.restSpeed && speed < *sample.restSpeed))
+                if (ratio < sample.restRatio ||
+                    (sample.restSpeed && speedCounts && speed < *sample.restSpeed))
                     return finish(index);
                 maybeCheckpoint();
                 if (m_sim.time() > end)
@@ -287,6 +293,12 @@ Real largestUnbalancedOverWeight(const Simulation& sim) {
 Real kineticSpeed(const Simulation& sim) {
     const Real mass = std::accumulate(sim.bodies().mass.begin(), sim.bodies().mass.end(), Real(0));
     return mass > 0 ? std::sqrt(2 * sim.stats().kineticEnergy / mass) : 0;
+}
+
+Real fallTime(const Simulation& sim, Real gravity) {
+    const std::vector<Real>& radii = sim.bodies().boundingRadius;
+    const Real largest = radii.empty() ? 0 : *std::max_element(radii.begin(), radii.end());
+    return std::sqrt(2 * 2 * largest / gravity);
 }
 
 Real coordinationNumber(const Simulation& sim) {

@@ -97,6 +97,10 @@ Real largestUnbalancedOverWeight(const Simulation& sim);
 /// rotation), M their total mass; 0 without bodies.
 Real kineticSpeed(const Simulation& sim);
 
+/// √(2 D / g): the time the largest clump (D twice its bounding radius) takes to fall its own
+/// size from rest under gravity g (m/s²), s.
+Real fallTime(const Simulation& sim, Real gravity);
+
 /// Mean number of contacts per clump: 2 × (pairs of clumps with at least one overlapping
 /// sphere contact) / (number of bodies). Walls are not counted.
 Real coordinationNumber(const Simulation& sim);

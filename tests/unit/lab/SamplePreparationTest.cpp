@@ -122,6 +122,18 @@ TEST(SamplePreparation, ASettlingPhaseEndsOnTheKineticSpeedWhenItIsSet) {
     const PreparedSample sample = prepareSample(config, [](const std::string&) {});
     EXPECT_GT(sample.report.unbalancedRatio, config.sample.restRatio);
     EXPECT_LT(sample.report.simulatedTime, 3 * config.sample.maxSettleTime);
+    // Not before the largest clump could have fallen its size, in each of the two settlings
+    // (the deposit starts at rest: without that wait the deposition would end at once).
+    EXPECT_GE(sample.report.simulatedTime, 2 * fallTime(*sample.sim, config.sample.gravity));
+    EXPECT_GT(fallTime(*sample.sim, config.sample.gravity), 0.02);
+}
+
+TEST(SamplePreparation, FallTimeIsThatOfTheLargestClumpFallingItsSize) {
+    Simulation sim(SimulationSettings{});
+    const MaterialId m = sim.addMaterial(Material{"rock", 1e8, 0.25, 0.5, 2650, false});
+    sim.addSphere(Vec3(0, 0, 0), 0.01, m);
+    sim.addSphere(Vec3(1, 0, 0), 0.03, m);
+    EXPECT_NEAR(fallTime(sim, 9.81), std::sqrt(2 * 0.06 / 9.81), 1e-15);
 }
 
 // The time limit of a phase counts from its start: a preparation stopped at the limit and
