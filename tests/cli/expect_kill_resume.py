@@ -145,13 +145,22 @@ def main():
         return lambda: os.path.exists(os.path.join(out, name))
 
     def after_write_kill(name, temporary):
-        """The checkpoint is absent, or complete if the write beat the kill."""
+        """The checkpoint is absent, or complete if the write beat the kill. A complete one is
+        removed with everything the run wrote after it, as if the kill had landed just before
+        the rename, so that the next runs take the same path whichever came first (they make
+        the stage again, byte for byte)."""
         final = os.path.join(out, name)
         if os.path.exists(final):
             with open(final, "rb") as f:
                 if f.read() != reference[name]:
                     fail(f"{name} exists after the kill but is not the complete checkpoint")
-            print(f"note: the write of {name} completed before the kill landed")
+            written = os.stat(final).st_mtime_ns
+            later = [os.path.join(folder, f) for folder, _, files in os.walk(out) for f in files
+                     if os.stat(os.path.join(folder, f)).st_mtime_ns >= written]
+            for path in later:
+                os.remove(path)
+            print(f"note: the write of {name} completed before the kill landed; removed it "
+                  f"and the {len(later) - 1} file(s) written after it")
             return
         left = os.path.join(out, temporary)
         size = os.path.getsize(left) if os.path.exists(left) else 0
