@@ -133,7 +133,8 @@ void registerBenchCommand(CLI::App& app) {
         ->required()
         ->check(CLI::PositiveNumber);
     cmd->add_option("--threads", options->threads, "OpenMP threads")->check(CLI::PositiveNumber);
-    cmd->add_option("--skin", options->skin, "Verlet skin, m (default: the engine's, or the checkpoint's)")
+    cmd->add_option("--skin", options->skin,
+                    "Verlet skin, m (default: the engine's, or the checkpoint's)")
         ->check(CLI::PositiveNumber);
     cmd->callback([options] { runBench(*options); });
 }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
 #include <thread>
 
 namespace abrade {
@@ -79,33 +80,34 @@ public:
         if (!begin(index)) return;
         inPhase(phase, [&] {
             const Real end = m_state.phaseStart + sample.maxSettleTime;
+            // Clumps start a phase slow without being at rest (a deposit starts its fall from
+            // rest): the speed counts once the largest clump could have fallen its own size.
+            const Real speedCountsFrom = m_state.phaseStart + fallTime(m_sim, sample.gravity);
             while (true) {
                 m_sim.run(kCheckInterval);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
-                // Clumps start a phase slow without being at rest (a deposit starts its fall
-                // from rest): the speed counts once the largest clump could have fallen its
-                // own size.
-                const bool speedCounts =
-                    m_sim.time() - m_state.phaseStart >= fallTime(m_sim, sample.gravity);
-                const Real speed = kineticSpeed(m_sim);
-                const std::string criterion =
-                    sample.restSpeed
-                        ? fmt::format("largest unbalanced {:.3g} of a weight, kinetic speed {:.3g} "
-                                      "m/s (rest below {:.3g} or {:.3g} m/s)",
-                                      ratio, speed, sample.restRatio, *sample.restSpeed)
-                        : fmt::format("largest unbalanced {:.3g} of a weight (rest below {:.3g})",
-                                      ratio, sample.restRatio);
-                report(phase, ", " + criterion);
+                // A pass over bodies and contacts: taken only when the speed is a criterion.
+                const std::optional<Real> speed =
+                    sample.restSpeed ? std::optional<Real>(kineticSpeed(m_sim)) : std::nullopt;
+                const auto criterion = [&] {
+                    std::string text =
+                        fmt::format(", largest unbalanced {:.3g} of a weight", ratio);
+                    if (speed) text += fmt::format(", kinetic speed {:.3g} m/s", *speed);
+                    text += fmt::format(" (rest below {:.3g}", sample.restRatio);
+                    if (speed) text += fmt::format(" or {:.3g} m/s", *sample.restSpeed);
+                    return text + ")";
+                };
+                report(phase, criterion);
                 if (ratio < sample.restRatio ||
-                    (sample.restSpeed && speedCounts && speed < *sample.restSpeed))
+                    (speed && m_sim.time() >= speedCountsFrom && *speed < *sample.restSpeed))
                     return finish(index);
                 maybeCheckpoint();
                 if (m_sim.time() > end)
                     throw NumericalError(fmt::format(
                         "sample preparation, {}: the sample did not come to rest within {:.3g} s "
-                        "of simulated time ({}); raise sample.max_settle_time, sample.rest_ratio "
+                        "of simulated time{}; raise sample.max_settle_time, sample.rest_ratio "
                         "or sample.rest_speed",
-                        phase, sample.maxSettleTime, criterion));
+                        phase, sample.maxSettleTime, criterion()));
             }
         });
     }
@@ -129,7 +131,7 @@ public:
                 }
                 if (touching && (cellHeight(m_sim, m_cell) <= height || stress >= seatingStress))
                     break;
-                report("compaction");
+                report("compaction", [] { return std::string(); });
                 maybeCheckpoint();
                 if (m_sim.time() > end)
                     throw NumericalError(fmt::format(
@@ -179,8 +181,8 @@ private:
     }
 
     // The stats cost a pass over bodies and contacts: taken only when a line is printed.
-    // `criterion` ends the line with what ends the phase.
-    void report(const std::string& phase, const std::string& criterion = {}) {
+    // `suffix()` ends the line with what ends the phase; it is formatted only then too.
+    template <class Suffix> void report(const std::string& phase, const Suffix& suffix) {
         const auto now = Clock::now();
         if (now - m_last < kProgressEvery) return;
         m_last = now;
@@ -191,7 +193,7 @@ private:
                                phase, m_sim.time(), m_sim.stepCount(), m_sim.currentTimeStep(),
                                stats.meanUnbalancedRatio, stats.kineticEnergy,
                                cellHeight(m_sim, m_cell), platenStresses(m_sim, m_cell).second,
-                               criterion));
+                               suffix()));
     }
 
     PreparedSample& m_sample;
@@ -214,8 +216,8 @@ PreparedSample resumePreparation(const std::filesystem::path& file, int threads,
     auto read = [&](auto& value) { section.read(value); };
     preparationFields(read, state);
     section.finish();
-    if (!(state.phase >= kDeposition && state.phase < kDone && state.count ==
-                                                                     sample.sim->bodies().size()))
+    if (!(state.phase >= kDeposition && state.phase < kDone &&
+          state.count == sample.sim->bodies().size()))
         section.fail("the preparation state does not fit the saved simulation");
     return sample;
 }
@@ -347,8 +349,8 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
 
     PreparationState state;
     PreparedSample result;
-    const bool resumed = checkpoint.resume && !checkpoint.file.empty() &&
-                         std::filesystem::exists(checkpoint.file);
+    const bool resumed =
+        checkpoint.resume && !checkpoint.file.empty() && std::filesystem::exists(checkpoint.file);
     if (resumed) {
         result = resumePreparation(checkpoint.file, runSettings(config.run).threads, state);
         progress(fmt::format("[sample] resumed from {} (step {}, t = {:.4f} s)",
@@ -363,9 +365,8 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     report.depositedHeight = state.depositedHeight;
 
     // Wall time counts the runs before a resume too.
-    const Clock::time_point origin =
-        start - std::chrono::duration_cast<Clock::duration>(
-                    std::chrono::duration<double>(state.wallSeconds));
+    const Clock::time_point origin = start - std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(state.wallSeconds));
     PhaseRunner phases(result, state, checkpoint, origin, progress);
     const Real friction = config.materials[particles.material].friction;
     if (!resumed) {

@@ -8,8 +8,8 @@
 #include "abrade/shape/ClumpTemplate.hpp"
 #include "abrade/sim/Simulation.hpp"
 
-#include <functional>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -83,9 +83,10 @@ SimulationSettings runSettings(const RunConfig& run);
 /// phase, with the sample, for a NumericalFault (lab/StageFault.hpp).
 ///
 /// With `checkpoint.file` set, the preparation writes its state there every
-/// `checkpoint.interval` steps (engine, cell and section "lab.preparation": the phase and its
-/// time limit), and with `checkpoint.resume` it continues from that file when there is one,
-/// bit for bit as if it had not stopped. The file is removed once the sample is made.
+/// `checkpoint.interval` steps (engine, cell and section "lab.preparation": the phase and the
+/// simulated time it began; its time limit counts from there), and with `checkpoint.resume` it
+/// continues from that file when there is one, bit for bit as if it had not stopped. The file is
+/// removed once the sample is made.
 PreparedSample prepareSample(const TriaxialExperimentConfig& config, const ProgressSink& progress,
                              const PreparationCheckpoint& checkpoint = {});
 

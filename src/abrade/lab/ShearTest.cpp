@@ -123,8 +123,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         state.meanDiameter = meanDiameter(sim);
         state.lostAtStart = wear.massLostPercent(sim);
     }
-    const ShearGauge gauge(cell, pressure, wear, state,
-                           sim.bodyDensity(0));
+    const ShearGauge gauge(cell, pressure, wear, state, sim.bodyDensity(0));
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
     const std::int64_t firstStep = sim.stepCount();

@@ -49,7 +49,8 @@ void Simulation::setDampGravity(bool damped) {
 }
 
 void Simulation::setSkin(Real skin) {
-    if (!(skin > 0 && std::isfinite(skin))) throw std::invalid_argument("skin must be finite and > 0");
+    if (!(skin > 0 && std::isfinite(skin)))
+        throw std::invalid_argument("skin must be finite and > 0");
     m_settings.skin = skin;
     m_prepared = false;
 }

@@ -139,8 +139,8 @@ public:
     /// The density of body b's material, kg/m³ (a body is of one material). The id must be
     /// valid.
     Real bodyDensity(BodyId b) const {
-        return m_materials[std::size_t(
-                               m_spheres.material[std::size_t(m_bodies.firstSphere[std::size_t(b)])])]
+        return m_materials[std::size_t(m_spheres.material[std::size_t(
+                               m_bodies.firstSphere[std::size_t(b)])])]
             .density;
     }
     /// The friction coefficient μ of contacts between materials a and b (mixed as the law
@@ -229,9 +229,9 @@ private:
     /// Only they are placed and reduced every step.
     std::vector<SphereId> m_contactMembers;
     std::vector<std::int32_t> m_memberStart;
-    bool m_hasIdleMembers = false; ///< some clump member is not a contact member
-    bool m_spheresStale = false;   ///< members that are not contact members lag their bodies
-    MeshContactList m_meshContacts;     ///< (sphere, mesh) groups, sorted by sphere
+    bool m_hasIdleMembers = false;  ///< some clump member is not a contact member
+    bool m_spheresStale = false;    ///< members that are not contact members lag their bodies
+    MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere
     BodyGrid m_grid;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;

@@ -120,7 +120,8 @@ TEST(SamplePreparation, ASettlingPhaseEndsOnTheKineticSpeedWhenItIsSet) {
         NumericalError);
     config.sample.restSpeed = 0.05; // m/s: a settled deposit of these soft clumps goes below
     const PreparedSample sample = prepareSample(config, [](const std::string&) {});
-    EXPECT_GT(sample.report.unbalancedRatio, config.sample.restRatio);
+    // It ended on the speed: below 5 cm/s at the end, within the time limits.
+    EXPECT_LT(kineticSpeed(*sample.sim), *config.sample.restSpeed);
     EXPECT_LT(sample.report.simulatedTime, 3 * config.sample.maxSettleTime);
     // Not before the largest clump could have fallen its size, in each of the two settlings
     // (the deposit starts at rest: without that wait the deposition would end at once).
