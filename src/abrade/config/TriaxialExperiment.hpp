@@ -119,7 +119,8 @@ struct CellConfig {
     int membraneRows = 45;
     /// Material of the platens (default: the particles').
     MaterialId platenMaterial = 0;
-    /// Material of the membrane (default: the particles').
+    /// Material of the membrane. The file's default is a frictionless copy of the particles'
+    /// material that the loader appends to the materials (docs/triaxial-cell.md).
     MaterialId membraneMaterial = 0;
     /// Fraction of its force error a servo corrects per step, in (0, 1) (docs/triaxial-cell.md).
     Real servoRelaxation = 0.2;

@@ -131,14 +131,31 @@ SampleConfig parseSample(const TomlReader& root) {
     return sample;
 }
 
-/// [cell] (optional; platen and membrane default to the particle material).
-CellConfig parseCell(const TomlReader& root, const std::vector<MaterialConfig>& materials,
+/// The default membrane material: the particles' elastic properties without friction. The
+/// membrane has no in-plane stiffness and its vertices move only along their normals
+/// (physics.md §7), so it could not carry a shear traction without deforming; with friction
+/// its tangential reaction would come from the vertices' kinematic constraint, a rigid sleeve
+/// that no latex membrane is (docs/triaxial-cell.md).
+MaterialId addFrictionlessMembrane(std::vector<MaterialConfig>& materials,
+                                   MaterialId particleMaterial) {
+    MaterialConfig membrane = materials[particleMaterial];
+    membrane.name = fmt::format("{} (frictionless membrane)", membrane.name);
+    membrane.friction = 0;
+    materials.push_back(membrane);
+    return MaterialId(materials.size() - 1);
+}
+
+/// [cell] (optional; the platens default to the particle material, the membrane to a
+/// frictionless copy of it, appended to `materials`).
+CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materials,
                      MaterialId particleMaterial) {
     CellConfig cell;
-    cell.platenMaterial = cell.membraneMaterial = particleMaterial;
+    cell.platenMaterial = particleMaterial;
     const std::optional<TomlReader> section = root.optionalTable(
         "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material",
                  "servo_relaxation", "membrane_max_speed", "platen_max_speed"});
+    if (!section || !section->has("membrane_material"))
+        cell.membraneMaterial = addFrictionlessMembrane(materials, particleMaterial);
     if (!section) return cell;
     cell.membraneAround = int(section->optionalInteger("membrane_around", 8, 4096).value_or(48));
     cell.membraneRows = int(section->optionalInteger("membrane_rows", 1, 4096).value_or(45));

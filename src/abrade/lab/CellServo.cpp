@@ -46,12 +46,9 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     }
 }
 
-Vec3 MembraneServo::servoAreaVector(std::size_t v) const {
-    Vec3 a = m_areaVectors[v];
+bool MembraneServo::isEndRing(std::size_t v) const {
     const std::size_t ring = std::size_t(m_cell.around);
-    // The end rings stay on the platens: they move, and carry pressure, horizontally.
-    if (v < ring || v >= std::size_t(m_cell.rows) * ring) a.z() = 0;
-    return a;
+    return v < ring || v >= std::size_t(m_cell.rows) * ring;
 }
 
 const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
@@ -60,7 +57,8 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
     const Real dt = sim.currentTimeStep();
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
     for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        const Vec3 a = servoAreaVector(v);
+        if (isEndRing(v)) continue;
+        const Vec3& a = m_areaVectors[v];
         const Real area = a.norm();
         const Vec3 n = a / area;
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
@@ -70,6 +68,14 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
                                ? clamp(m_settings.relaxation * excess / (m_stiffness[v] * dt), cap)
                                : -cap;
         m_velocities[v] = speed * n;
+    }
+    // Each end ring follows its neighbour ring radially, so the end rows stay upright.
+    const std::size_t around = std::size_t(m_cell.around);
+    const std::size_t last = std::size_t(m_cell.rows) * around;
+    for (std::size_t k = 0; k < around; ++k) {
+        m_velocities[k] = m_velocities[k + around];
+        m_velocities[last + k] = m_velocities[last + k - around];
+        m_velocities[k].z() = m_velocities[last + k].z() = 0;
     }
     return m_velocities;
 }
@@ -89,9 +95,13 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
     Real force = 0, area = 0, sum = 0, sum2 = 0;
     s.least = std::numeric_limits<Real>::infinity();
     s.largest = -s.least;
+    std::size_t servoed = 0;
     for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        // The same normal and area the servo balances, so that a converged servo reads p.
-        const Vec3 av = servoAreaVector(v);
+        // The vertices the servo balances, over the normal and area it balances, so that a
+        // converged servo reads p; the end rings follow their neighbours (velocities).
+        if (isEndRing(v)) continue;
+        ++servoed;
+        const Vec3& av = m_areaVectors[v];
         const Real a = av.norm();
         const Real f = forces[v].dot(av / a);
         force += f;
@@ -102,7 +112,7 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
         sum += local;
         sum2 += local * local;
     }
-    const Real n = Real(m_areaVectors.size());
+    const Real n = Real(servoed);
     s.mean = force / area;
     s.deviation = std::sqrt(std::max(Real(0), sum2 / n - (sum / n) * (sum / n)));
     return s;

@@ -44,21 +44,22 @@ public:
     /// velocity for `pressure`. Reuses the servo's buffer: nothing is allocated per step.
     void drive(Simulation& sim, Real pressure, Real topSpeed);
 
-    /// The normal stress the particles exert on the membrane (last step), over the normals
-    /// and areas the servo balances (the end rings' horizontal parts).
+    /// The normal stress the particles exert on the membrane (last step), over the vertices,
+    /// normals and areas the servo balances (all but the end rings).
     MembraneStress stress(const Simulation& sim);
 
 private:
     /// The servo velocity of every membrane vertex for confining pressure `pressure` (Pa),
-    /// from the forces and contacts of the last step: along the vertex normal (horizontal for
-    /// the end rings, which stay on the platens), magnitude relaxation · (F_c·n − p A_v) /
-    /// (k_v Δt) capped at membraneMaxSpeed, outward when the particles push harder than the
-    /// pressure. A vertex without contacts moves in at the cap.
+    /// from the forces and contacts of the last step: along the vertex normal, magnitude
+    /// relaxation · (F_c·n − p A_v) / (k_v Δt) capped at membraneMaxSpeed, outward when the
+    /// particles push harder than the pressure. A vertex without contacts moves in at the cap.
+    /// An end ring follows its neighbour ring radially, so the end rows stay upright
+    /// (docs/triaxial-cell.md: servoed, the top ring tucked in; clamped, its row folded).
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
     void updateGeometry(const Simulation& sim);
-    /// The area vector vertex v balances the pressure over (horizontal for the end rings).
-    Vec3 servoAreaVector(std::size_t v) const;
+    /// Whether vertex v is on an end ring, which the servo does not balance.
+    bool isEndRing(std::size_t v) const;
 
     TriaxialCell m_cell;
     ServoSettings m_settings;

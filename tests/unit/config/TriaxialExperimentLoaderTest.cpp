@@ -53,7 +53,13 @@ TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
     EXPECT_EQ(c.sample.height, 0.45);
     EXPECT_EQ(c.cell.membraneAround * c.cell.membraneRows * 2, 4320);
     EXPECT_EQ(c.cell.platenMaterial, 0);
-    EXPECT_EQ(c.cell.membraneMaterial, 0);
+    // The membrane: the particles' elastic properties without friction, as a material of its
+    // own after the file's.
+    ASSERT_EQ(c.materials.size(), 3u);
+    EXPECT_EQ(c.cell.membraneMaterial, 2);
+    EXPECT_EQ(c.materials[2].friction, 0);
+    EXPECT_GT(c.materials[0].friction, 0);
+    EXPECT_EQ(c.materials[2].elastic->shearModulus, c.materials[0].elastic->shearModulus);
     EXPECT_EQ(c.run.damping, 0.7);
     EXPECT_EQ(c.sample.depositionTrials, 8);
     EXPECT_TRUE(c.stages.empty());

@@ -24,6 +24,9 @@ inline TriaxialExperimentConfig smallSample(const std::filesystem::path& folder)
     // A soft rock (G = 0.1 GPa): the time step, ∝ √(ρ/G), is 17 times that of granite, so
     // the test runs in seconds; the procedure does not depend on the stiffness.
     c.materials.push_back(MaterialConfig{"rock", 0.5, ElasticProperties{1e8, 0.25, 2650}});
+    // The membrane frictionless, as an experiment file's default.
+    c.materials.push_back(MaterialConfig{"membrane", 0, c.materials[0].elastic});
+    c.cell.membraneMaterial = 1;
     c.particles.templateFile = folder / "coarse.clump.txt";
     c.particles.material = 0;
     c.particles.count = 25;
