@@ -52,3 +52,9 @@ foreach(target Experiment Stl ClumpTemplate BenchState)
   target_precompile_headers(Fuzz${target} REUSE_FROM abrade_parsers)
   target_link_options(Fuzz${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# The checkpoint reader and the engine's restore: the sanitized engine of tests/sanitized/,
+# which this build compiles anyway, with the fuzzer's coverage there too.
+add_executable(FuzzCheckpoint FuzzCheckpoint.cpp)
+target_link_libraries(FuzzCheckpoint PRIVATE abrade_sanitized_engine abrade_parsers)
+target_link_options(FuzzCheckpoint PRIVATE -fsanitize=fuzzer)

@@ -41,6 +41,8 @@ target_include_directories(abrade_sanitized_engine PUBLIC ${ABRADE_SRC}/..)
 target_link_libraries(abrade_sanitized_engine PUBLIC Eigen3::Eigen fmt::fmt ZLIB::ZLIB
                                                      OpenMP::OpenMP_CXX)
 target_compile_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
+# Coverage for the checkpoint fuzz target (fuzz/FuzzCheckpoint.cpp), which restores through it.
+target_compile_options(abrade_sanitized_engine PRIVATE -fsanitize=fuzzer-no-link)
 # At -O1 with the sanitizers clang cannot honour the contact loop's `omp simd`, and says so.
 target_compile_options(abrade_sanitized_engine PRIVATE -Wno-pass-failed)
 target_link_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
