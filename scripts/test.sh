@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Set up (apt-get what is missing), configure, build and run the whole test suite; then build
-# the fuzz targets and the sanitized subset of the unit tests (one clang build), and run the
-# sanitized tests on one core while each input parser is fuzzed for 30 s on the other
-# (scripts/sanitize.sh, scripts/fuzz.sh; docs/reliability.md).
+# the fuzz targets and the sanitized unit tests (one clang build), and run the sanitized tests
+# two at a time while each input reader is fuzzed for 30 s beside them (the fuzzers' time is
+# fixed, so they share the cores rather than wait) (scripts/sanitize.sh, scripts/fuzz.sh;
+# docs/reliability.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -19,7 +20,7 @@ fi
 cmake --preset fuzz > /dev/null
 cmake --build --preset fuzz -j "$(nproc)"
 log=build/fuzz/sanitize.log
-./scripts/sanitize.sh --no-build 1 > "$log" 2>&1 &
+./scripts/sanitize.sh --no-build 2 > "$log" 2>&1 &
 sanitize=$!
 fuzz_status=0
 ./scripts/fuzz.sh 30 || fuzz_status=$?

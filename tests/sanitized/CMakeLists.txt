@@ -1,10 +1,11 @@
-# A fast subset of the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer, built
-# with clang in the fuzz build beside the fuzz targets (scripts/sanitize.sh; CI runs it while
-# the fuzzers run, docs/reliability.md): the parsers, the checkpoints, the contact kernels, the
-# wear geometry, the wear model in a running simulation and the state check. The parsers' objects are the fuzz targets' own
-# (abrade_parsers, ASan + UBSan already); the engine sources they need are compiled here
-# with the same sanitizers, without the fuzzer's coverage. Every test is labelled `sanitize`.
-# scripts/sanitize.sh sets ASAN_OPTIONS, UBSAN_OPTIONS and OMP_WAIT_POLICY for the run.
+# The unit tests under AddressSanitizer and UndefinedBehaviorSanitizer, built with clang in
+# the fuzz build beside the fuzz targets (scripts/sanitize.sh; CI runs them while the fuzzers
+# run, docs/reliability.md): every unit test but the five files that run the lab's stages
+# (sample preparation, isotropic compression, shear, wear in shear, stage faults), which take
+# minutes under the sanitizers. The parsers' objects are the fuzz targets' own
+# (abrade_parsers, ASan + UBSan already); the engine sources are compiled here with the same
+# sanitizers and the fuzzer's coverage (for FuzzCheckpoint). Every test is labelled
+# `sanitize`. scripts/sanitize.sh sets ASAN_OPTIONS, UBSAN_OPTIONS and OMP_WAIT_POLICY.
 find_package(GTest REQUIRED)
 find_package(OpenMP REQUIRED)
 include(GoogleTest)
@@ -19,12 +20,29 @@ add_library(abrade_sanitized_engine STATIC
   ${ABRADE_SRC}/contact/SphereMeshContacts.cpp
   ${ABRADE_SRC}/contact/TriangleGrid.cpp
   ${ABRADE_SRC}/core/Error.cpp
+  ${ABRADE_SRC}/io/Base64.cpp
   ${ABRADE_SRC}/io/CheckpointFormat.cpp
   ${ABRADE_SRC}/io/CheckpointReader.cpp
   ${ABRADE_SRC}/io/CheckpointWriter.cpp
+  ${ABRADE_SRC}/io/CsvSeries.cpp
+  ${ABRADE_SRC}/io/FaultFiles.cpp
+  ${ABRADE_SRC}/io/PvdSeries.cpp
+  ${ABRADE_SRC}/io/SimulationFrame.cpp
+  ${ABRADE_SRC}/io/SimulationOutput.cpp
+  ${ABRADE_SRC}/io/StlWriter.cpp
+  ${ABRADE_SRC}/io/VtkWriter.cpp
+  ${ABRADE_SRC}/io/XmlEscape.cpp
+  ${ABRADE_SRC}/lab/DepositionPacking.cpp
+  ${ABRADE_SRC}/lab/TriaxialCell.cpp
   ${ABRADE_SRC}/law/Material.cpp
+  ${ABRADE_SRC}/shape/BallastShapeGenerator.cpp
+  ${ABRADE_SRC}/shape/ClumpFitter.cpp
   ${ABRADE_SRC}/shape/ClumpTemplate.cpp
+  ${ABRADE_SRC}/shape/ConvexPolytope.cpp
   ${ABRADE_SRC}/shape/CylinderMesh.cpp
+  ${ABRADE_SRC}/shape/MeshRefinement.cpp
+  ${ABRADE_SRC}/shape/OrientationSearch.cpp
+  ${ABRADE_SRC}/shape/ParticleShape.cpp
   ${ABRADE_SRC}/sim/BuildStage.cpp
   ${ABRADE_SRC}/sim/ContactStage.cpp
   ${ABRADE_SRC}/sim/MeshWallStage.cpp
@@ -62,17 +80,43 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/contact/SphereMeshContactsFlatTest.cpp
   ${ABRADE_UNIT}/contact/SphereMeshContactsShapeTest.cpp
   ${ABRADE_UNIT}/contact/TriangleGridTest.cpp
+  ${ABRADE_UNIT}/core/SeededRandomTest.cpp
   ${ABRADE_UNIT}/io/AtomicFileTest.cpp
+  ${ABRADE_UNIT}/io/Base64Test.cpp
   ${ABRADE_UNIT}/io/BenchStateTest.cpp
   ${ABRADE_UNIT}/io/CheckpointFileTest.cpp
   ${ABRADE_UNIT}/io/CheckpointTestSupport.cpp
   ${ABRADE_UNIT}/io/ClumpTemplateFileTest.cpp
+  ${ABRADE_UNIT}/io/CsvSeriesTest.cpp
+  ${ABRADE_UNIT}/io/FaultFilesTest.cpp
   ${ABRADE_UNIT}/io/IoTestSupport.cpp
   ${ABRADE_UNIT}/io/LineReaderTest.cpp
   ${ABRADE_UNIT}/io/StlReaderTest.cpp
+  ${ABRADE_UNIT}/io/StlWriterTest.cpp
+  ${ABRADE_UNIT}/io/VtkWriterTest.cpp
+  ${ABRADE_UNIT}/lab/DepositionPackingTest.cpp
+  ${ABRADE_UNIT}/lab/GradingTest.cpp
+  ${ABRADE_UNIT}/lab/TriaxialCellTest.cpp
+  ${ABRADE_UNIT}/law/RayleighTimeStepTest.cpp
+  ${ABRADE_UNIT}/shape/BallastShapeGeneratorTest.cpp
+  ${ABRADE_UNIT}/shape/ClumpFitterTest.cpp
+  ${ABRADE_UNIT}/shape/ClumpTemplateTest.cpp
+  ${ABRADE_UNIT}/shape/ConvexPolytopeTest.cpp
+  ${ABRADE_UNIT}/shape/CylinderMeshTest.cpp
+  ${ABRADE_UNIT}/shape/MeshRefinementTest.cpp
+  ${ABRADE_UNIT}/shape/MeshSolidTest.cpp
+  ${ABRADE_UNIT}/shape/OrientationSearchTest.cpp
+  ${ABRADE_UNIT}/shape/ParticleShapeTest.cpp
+  ${ABRADE_UNIT}/shape/ShapeFixtures.cpp
   ${ABRADE_UNIT}/shape/SolidFixtures.cpp
+  ${ABRADE_UNIT}/shape/TriangleMeshTest.cpp
+  ${ABRADE_UNIT}/shape/UnionMassPropertiesTest.cpp
+  ${ABRADE_UNIT}/sim/BodyMotionTest.cpp
+  ${ABRADE_UNIT}/sim/MeshWallLoadsTest.cpp
+  ${ABRADE_UNIT}/sim/MeshWallTest.cpp
   ${ABRADE_UNIT}/sim/SimulationCheckpointTest.cpp
   ${ABRADE_UNIT}/sim/StateCheckTest.cpp
+  ${ABRADE_UNIT}/sim/VerletSkinTest.cpp
   ${ABRADE_UNIT}/wear/ClumpWearTest.cpp
   ${ABRADE_UNIT}/wear/RemovedRegionTest.cpp
   ${ABRADE_UNIT}/wear/SphereRecessionTest.cpp)
