@@ -132,3 +132,33 @@ target_precompile_headers(abrade_sanitized_tests PRIVATE <gtest/gtest.h> <Eigen/
 enable_testing()
 gtest_discover_tests(abrade_sanitized_tests TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS sanitize TIMEOUT 300)
+
+# The five lab-stage files, which take minutes under the sanitizers: built and run by hand
+# (`cmake --build --preset fuzz --target abrade_sanitized_lab_tests`, then `ctest --test-dir
+# build/fuzz -L long-asan`), not by CI (docs/reliability.md, "Sanitizers").
+add_library(abrade_sanitized_lab STATIC EXCLUDE_FROM_ALL
+  ${ABRADE_SRC}/lab/CellServo.cpp
+  ${ABRADE_SRC}/lab/IsotropicCompression.cpp
+  ${ABRADE_SRC}/lab/SampleCheckpoint.cpp
+  ${ABRADE_SRC}/lab/SamplePreparation.cpp
+  ${ABRADE_SRC}/lab/ShearTest.cpp
+  ${ABRADE_SRC}/lab/StageFault.cpp
+  ${ABRADE_SRC}/lab/TriaxialSequence.cpp)
+target_link_libraries(abrade_sanitized_lab PUBLIC abrade_sanitized_engine abrade_parsers)
+target_compile_options(abrade_sanitized_lab PRIVATE -Wno-pass-failed)
+add_executable(abrade_sanitized_lab_tests EXCLUDE_FROM_ALL
+  ${ABRADE_UNIT}/lab/IsotropicCompressionTest.cpp
+  ${ABRADE_UNIT}/lab/SamplePreparationTest.cpp
+  ${ABRADE_UNIT}/lab/ShearTestTest.cpp
+  ${ABRADE_UNIT}/lab/StageFaultTest.cpp
+  ${ABRADE_UNIT}/lab/WearInShearTest.cpp)
+target_link_libraries(abrade_sanitized_lab_tests PRIVATE abrade_sanitized_lab GTest::gtest
+                                                         GTest::gtest_main)
+target_include_directories(abrade_sanitized_lab_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(abrade_sanitized_lab_tests PRIVATE
+    ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output-lab"
+    ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One ctest entry for the whole binary: discovering its tests would need it built, and CI
+# does not build it. The label must not contain "sanitize", which `ctest -L` would match.
+add_test(NAME sanitized-lab-stages COMMAND abrade_sanitized_lab_tests)
+set_tests_properties(sanitized-lab-stages PROPERTIES LABELS long-asan TIMEOUT 3600)
