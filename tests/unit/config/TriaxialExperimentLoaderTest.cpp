@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 namespace abrade {
@@ -132,6 +133,32 @@ abrade_walls = true
     EXPECT_EQ(c.wear.interval, 50);
     EXPECT_TRUE(c.wear.abradeWalls);
     EXPECT_EQ(c.wear.volumeTolerance, 0.01);
+}
+
+// The shipped experiment files load, and the paper's is the matrix of issue 6: three
+// pressures, a test from each, three wear coefficients, 600 clumps of the default template.
+TEST(TriaxialExperimentLoader, TheExamplesLoad) {
+    const std::filesystem::path examples = std::filesystem::path(ABRADE_SOURCE_DIR) / "examples";
+    const TriaxialExperimentConfig paper = loadTriaxialExperiment(examples / "paper.toml");
+    ASSERT_EQ(paper.stages.size(), 3u);
+    EXPECT_EQ(paper.stages[0].pressure, 30e3);
+    EXPECT_EQ(paper.stages[1].pressure, 60e3);
+    EXPECT_EQ(paper.stages[2].pressure, 120e3);
+    ASSERT_EQ(paper.tests.size(), 3u);
+    for (std::size_t t = 0; t < paper.tests.size(); ++t) {
+        EXPECT_EQ(paper.tests[t].fromStage, t);
+        EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
+    }
+    EXPECT_EQ(paper.wear.coefficients, (std::vector<Real>{0.0, 1e-8, 1e-7}));
+    EXPECT_EQ(paper.particles.count.value(), 600);
+    EXPECT_EQ(paper.particles.templateFile, examples / "ballast.clump.txt");
+    // The membrane is the frictionless default.
+    EXPECT_EQ(paper.materials[std::size_t(paper.cell.membraneMaterial)].friction, 0);
+
+    const TriaxialExperimentConfig quick = loadTriaxialExperiment(examples / "quick.toml");
+    EXPECT_EQ(quick.stages.size(), 2u);
+    EXPECT_EQ(quick.wear.coefficients, (std::vector<Real>{0.0, 1e-7}));
+    EXPECT_NO_THROW(loadTriaxialExperiment(examples / "sample-small.toml"));
 }
 
 TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
