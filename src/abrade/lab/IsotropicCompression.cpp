@@ -41,8 +41,8 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
         result.unbalancedRatio = sim.stats().meanUnbalancedRatio;
         result.time = sim.time() - start;
         result.steps = sim.stepCount() - firstStep;
-        // The servo-controlled stresses; the bottom platen also carries the friction of the
-        // particles on the membrane (docs/triaxial-cell.md), so it is reported, not controlled.
+        // The servo-controlled stresses; the bottom platen also carries the membrane's axial
+        // push (docs/triaxial-cell.md), so it is reported, not controlled.
         const bool done = within(result.membrane.mean, p, stage.stressTolerance) &&
                           within(result.topStress, p, stage.stressTolerance) &&
                           result.unbalancedRatio < stage.restRatio;
