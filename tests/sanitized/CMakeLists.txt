@@ -120,12 +120,16 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/wear/ClumpWearTest.cpp
   ${ABRADE_UNIT}/wear/RemovedRegionTest.cpp
   ${ABRADE_UNIT}/wear/SphereRecessionTest.cpp)
-target_link_libraries(abrade_sanitized_tests PRIVATE abrade_sanitized_engine abrade_parsers
-                                                     GTest::gtest GTest::gtest_main)
-target_include_directories(abrade_sanitized_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(abrade_sanitized_tests PRIVATE
-    ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
-    ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# What a sanitized test binary needs beside its sources: the library, GoogleTest, the tests'
+# include root and the folders the tests read and write (output under `output`).
+function(abrade_sanitized_test_binary target library output)
+  target_link_libraries(${target} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${target} PRIVATE ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/${output}"
+                                               ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+abrade_sanitized_test_binary(abrade_sanitized_tests abrade_sanitized_engine test-output)
+target_link_libraries(abrade_sanitized_tests PRIVATE abrade_parsers)
 target_precompile_headers(abrade_sanitized_tests PRIVATE <gtest/gtest.h> <Eigen/Core>
                                                          <Eigen/Geometry> <fmt/format.h>)
 
@@ -152,12 +156,7 @@ add_executable(abrade_sanitized_lab_tests EXCLUDE_FROM_ALL
   ${ABRADE_UNIT}/lab/ShearTestTest.cpp
   ${ABRADE_UNIT}/lab/StageFaultTest.cpp
   ${ABRADE_UNIT}/lab/WearInShearTest.cpp)
-target_link_libraries(abrade_sanitized_lab_tests PRIVATE abrade_sanitized_lab GTest::gtest
-                                                         GTest::gtest_main)
-target_include_directories(abrade_sanitized_lab_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_compile_definitions(abrade_sanitized_lab_tests PRIVATE
-    ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output-lab"
-    ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+abrade_sanitized_test_binary(abrade_sanitized_lab_tests abrade_sanitized_lab test-output-lab)
 # One ctest entry for the whole binary: discovering its tests would need it built, and CI
 # does not build it. The label must not contain "sanitize", which `ctest -L` would match.
 add_test(NAME sanitized-lab-stages COMMAND abrade_sanitized_lab_tests)

@@ -46,9 +46,9 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     }
 }
 
-bool MembraneServo::isEndRing(std::size_t v) const {
-    const std::size_t ring = std::size_t(m_cell.around);
-    return v < ring || v >= std::size_t(m_cell.rows) * ring;
+std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
+    const std::size_t around = std::size_t(m_cell.around);
+    return {around, std::size_t(m_cell.rows) * around};
 }
 
 const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
@@ -56,8 +56,8 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
-    for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        if (isEndRing(v)) continue;
+    const auto [first, end] = servoedVertices();
+    for (std::size_t v = first; v < end; ++v) {
         const Vec3& a = m_areaVectors[v];
         const Real area = a.norm();
         const Vec3 n = a / area;
@@ -69,13 +69,12 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
                                : -cap;
         m_velocities[v] = speed * n;
     }
-    // Each end ring follows its neighbour ring radially, so the end rows stay upright.
-    const std::size_t around = std::size_t(m_cell.around);
-    const std::size_t last = std::size_t(m_cell.rows) * around;
-    for (std::size_t k = 0; k < around; ++k) {
-        m_velocities[k] = m_velocities[k + around];
-        m_velocities[last + k] = m_velocities[last + k - around];
-        m_velocities[k].z() = m_velocities[last + k].z() = 0;
+    // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring
+    // 0 is [0, first), ring `rows` is [end, end + first).
+    for (std::size_t k = 0; k < first; ++k) {
+        m_velocities[k] = m_velocities[first + k];
+        m_velocities[end + k] = m_velocities[end - first + k];
+        m_velocities[k].z() = m_velocities[end + k].z() = 0;
     }
     return m_velocities;
 }
@@ -95,12 +94,10 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
     Real force = 0, area = 0, sum = 0, sum2 = 0;
     s.least = std::numeric_limits<Real>::infinity();
     s.largest = -s.least;
-    std::size_t servoed = 0;
-    for (std::size_t v = 0; v < m_areaVectors.size(); ++v) {
-        // The vertices the servo balances, over the normal and area it balances, so that a
-        // converged servo reads p; the end rings follow their neighbours (velocities).
-        if (isEndRing(v)) continue;
-        ++servoed;
+    // The vertices the servo balances, over the normal and area it balances, so that a
+    // converged servo reads p; the end rings follow their neighbours (velocities).
+    const auto [first, end] = servoedVertices();
+    for (std::size_t v = first; v < end; ++v) {
         const Vec3& av = m_areaVectors[v];
         const Real a = av.norm();
         const Real f = forces[v].dot(av / a);
@@ -112,7 +109,7 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
         sum += local;
         sum2 += local * local;
     }
-    const Real n = Real(servoed);
+    const Real n = Real(end - first);
     s.mean = force / area;
     s.deviation = std::sqrt(std::max(Real(0), sum2 / n - (sum / n) * (sum / n)));
     return s;

@@ -5,6 +5,7 @@
 
 #include "abrade/lab/TriaxialCell.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace abrade {
@@ -58,8 +59,8 @@ private:
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
     void updateGeometry(const Simulation& sim);
-    /// Whether vertex v is on an end ring, which the servo does not balance.
-    bool isEndRing(std::size_t v) const;
+    /// The vertices the servo balances, [first, end): all but the two end rings.
+    std::pair<std::size_t, std::size_t> servoedVertices() const;
 
     TriaxialCell m_cell;
     ServoSettings m_settings;

@@ -34,26 +34,22 @@ TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
     EXPECT_NEAR(r.membrane.mean, p, 0.01 * p);
     EXPECT_NEAR(platenStresses(sim, sample.cell).second, p, 0.01 * p);
     // At rest the sample is in equilibrium axially: the bottom platen carries the top one's
-    // load, the sample's weight (none: the stages run without gravity) and the membrane's
-    // axial push (the particles' force on it).
-    Real mass = 0;
-    for (std::size_t b = 0; b < sim.bodies().size(); ++b)
-        if (sim.bodies().motion[b] == Motion::Free) mass += sim.bodies().mass[b];
+    // load and the membrane's axial push (the particles' force on it); the stages run
+    // without gravity, so there is no weight to add.
+    ASSERT_TRUE(sim.settings().gravity.isZero());
     const Real area = platenArea(sample.cell);
-    const Real weight = -mass * sim.settings().gravity.z() / area;
     const Real membranePush = sim.meshes()[std::size_t(sample.cell.membrane)].force.z() / area;
     const auto [bottom, top] = platenStresses(sim, sample.cell);
-    EXPECT_NEAR(bottom, top + weight + membranePush, 0.01 * bottom);
+    EXPECT_NEAR(bottom, top + membranePush, 0.01 * bottom);
     EXPECT_LT(r.membrane.least, r.membrane.mean);
     EXPECT_GT(r.membrane.largest, r.membrane.mean);
     EXPECT_GT(r.membrane.deviation, 0);
     EXPECT_LT(r.unbalancedRatio, stage.restRatio);
     EXPECT_LT(enclosedVolume(sim, sample.cell), volumeBefore);
     std::printf("isotropic %.0f Pa: membrane %.1f Pa (vertices %.1f to %.1f, sd %.1f), platens "
-                "%.1f / %.1f Pa (weight %.1f Pa, membrane's axial push %.1f Pa), %lld steps\n",
+                "%.1f / %.1f Pa (membrane's axial push %.1f Pa), %lld steps\n",
                 p, r.membrane.mean, r.membrane.least, r.membrane.largest, r.membrane.deviation,
-                r.bottomStress, r.topStress, weight, membranePush,
-                static_cast<long long>(r.steps));
+                r.bottomStress, r.topStress, membranePush, static_cast<long long>(r.steps));
 }
 
 } // namespace
