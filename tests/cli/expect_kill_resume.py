@@ -6,13 +6,15 @@ for byte, as those of an uninterrupted run (docs/reliability.md).
     expect_kill_resume.py ABRADE INPUT.toml OUT
 
 The kill points come from the run's own files and messages, not from a clock, so the test
-does the same on a slow machine: during sample preparation, during the first isotropic
-stage, inside the atomic write of its checkpoint (on the creation of the temporary file,
-seen through inotify), during the second stage, inside the write of its checkpoint after
-the bytes went to the temporary (on its first modification) and before the rename, during
-the first and during the second shear test. A kill inside a write must leave no file that
---resume takes: the stage's checkpoint is absent (the temporary is left, under another name)
-or complete.
+does the same on a slow machine: during sample preparation, before and after the
+preparation's own checkpoint; during the first isotropic stage, before and after its own
+checkpoint (the next run continues the stage from there); inside the atomic write of its
+checkpoint (on the creation of the temporary file, seen through inotify); during the second
+stage; inside the write of its checkpoint after the bytes went to the temporary (on its
+first modification) and before the rename; during the first shear test and during the
+second, after its own checkpoint. A kill inside a write must leave no file that --resume
+takes: the stage's checkpoint is absent (the temporary is left, under another name) or
+complete.
 """
 
 import ctypes
@@ -37,6 +39,8 @@ def fail(message):
 
 class Run:
     """One `abrade run` process whose stderr is collected as it comes."""
+
+    kills = 0  # SIGKILLs sent by all runs
 
     def __init__(self, abrade, input_file, out, resume):
         args = [abrade, "run", input_file, "--out", out] + (["--resume"] if resume else [])
@@ -97,6 +101,7 @@ class Run:
 
     def kill(self, what):
         os.kill(self.process.pid, signal.SIGKILL)
+        Run.kills += 1
         self.process.wait()
         self.reader.join()
         print(f"killed {what}")
@@ -194,11 +199,16 @@ def main():
     resumed(run, [], ["sample"])
     if "preparation.ckpt (step" not in run.text():
         fail("the sample preparation did not continue from its checkpoint:\n" + run.text())
-    # 3. Inside the write of iso5.ckpt.
+    # 2b. During the first isotropic stage, once it has written a checkpoint of its own.
+    run = Run(abrade, input_file, out, True)
+    run.kill_when(exists("iso5.running.ckpt"), "during stage iso5, after its checkpoint")
+    # 3. Inside the write of iso5.ckpt, the stage continued from its own checkpoint.
     run = Run(abrade, input_file, out, True)
     temporary = run.kill_on_event(out, "iso5.ckpt.tmp", IN_CREATE,
                                   "on the creation of iso5.ckpt's temporary")
     resumed(run, ["sample"], [])
+    if "iso5] continued from" not in run.text():
+        fail("iso5 did not continue from its own checkpoint:\n" + run.text())
     after_write_kill("iso5.ckpt", temporary)
     # 4. During the second isotropic stage.
     run = Run(abrade, input_file, out, True)
@@ -234,7 +244,7 @@ def main():
     for name, content in reference.items():
         if resumed[name] != content:
             fail(f"{name} differs from the uninterrupted run's")
-    print(f"all {len(reference)} files the same byte for byte after 7 kills; "
+    print(f"all {len(reference)} files the same byte for byte after {Run.kills} kills; "
           f"{time.monotonic() - started:.1f} s in all")
 
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace abrade {
 
@@ -22,11 +23,15 @@ bool within(Real value, Real target, Real tolerance) {
 
 IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                                       const IsotropicStageConfig& stage, const ServoSettings& servo,
-                                      ClumpWear& wear, const ProgressSink& progress) {
+                                      ClumpWear& wear, const ProgressSink& progress,
+                                      IsotropicStageState state,
+                                      const IsotropicCheckpoints& checkpoints) {
     using Clock = std::chrono::steady_clock;
     MembraneServo membrane(cell, servo);
-    const Real start = sim.time();
-    const std::int64_t firstStep = sim.stepCount();
+    if (state.firstStep < 0) state = {stage.name, sim.time(), sim.stepCount()};
+    if (state.stage != stage.name)
+        throw std::invalid_argument(fmt::format(
+            "stage '{}' cannot continue the state of stage '{}'", stage.name, state.stage));
     const Real p = stage.pressure;
     auto lastReport = Clock::now();
     IsotropicResult result;
@@ -39,8 +44,8 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
         result.membrane = membrane.stress(sim);
         std::tie(result.bottomStress, result.topStress) = platenStresses(sim, cell);
         result.unbalancedRatio = sim.stats().meanUnbalancedRatio;
-        result.time = sim.time() - start;
-        result.steps = sim.stepCount() - firstStep;
+        result.time = sim.time() - state.startTime;
+        result.steps = sim.stepCount() - state.firstStep;
         // The servo-controlled stresses; the bottom platen also carries the membrane's axial
         // push (docs/triaxial-cell.md), so it is reported, not controlled.
         const bool done = within(result.membrane.mean, p, stage.stressTolerance) &&
@@ -62,6 +67,10 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                 "max_time or stress_tolerance",
                 stage.name, p, stage.maxTime, result.membrane.mean, result.bottomStress,
                 result.topStress, result.unbalancedRatio));
+        const std::int64_t n = checkpoints.interval;
+        if (checkpoints.save && n > 0 &&
+            sim.stepCount() / n != (sim.stepCount() - kCheckInterval) / n)
+            checkpoints.save(state);
     }
     // The walls stop where the stage left them.
     setCellMotion(sim, cell, 0, {});

@@ -5,12 +5,15 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace abrade {
 
 namespace {
 
 constexpr std::string_view kCellSection = "lab.cell";
 constexpr std::string_view kTestSection = "lab.shear-test";
+constexpr std::string_view kStageSection = "lab.isotropic-stage";
 
 /// The fields of a ShearTestState, in file order, for the writer or the reader.
 template <class Archive, class State> void testFields(Archive& a, State& t) {
@@ -32,7 +35,8 @@ template <class Archive, class State> void testFields(Archive& a, State& t) {
 } // namespace
 
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
-                                  const ClumpWear* wear, const ShearTestState* test) {
+                                  const ClumpWear* wear, const ShearTestState* test,
+                                  const IsotropicStageState* stage) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -48,13 +52,19 @@ CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cel
         auto write = [&](const auto& value) { t.write(value); };
         testFields(write, *test);
     }
+    if (stage) {
+        CheckpointSectionWriter& t = writer.section(kStageSection);
+        t.write(stage->stage);
+        t.write(stage->startTime);
+        t.write(stage->firstStep);
+    }
     return writer;
 }
 
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
                           const TriaxialCell& cell, const ClumpWear* wear,
-                          const ShearTestState* test) {
-    sampleCheckpoint(sim, cell, wear, test).write(path);
+                          const ShearTestState* test, const IsotropicStageState* stage) {
+    sampleCheckpoint(sim, cell, wear, test, stage).write(path);
 }
 
 PreparedSample readSampleCheckpoint(const CheckpointReader& reader, int threads) {
@@ -90,7 +100,7 @@ PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threa
 WornSample loadWornSample(const std::filesystem::path& path, int threads,
                           const WearSettings& settings) {
     const CheckpointReader reader(path);
-    WornSample worn{readSampleCheckpoint(reader, threads), nullptr};
+    WornSample worn{readSampleCheckpoint(reader, threads), nullptr, {}, {}};
     Simulation& sim = *worn.sample.sim;
     worn.wear = reader.hasSection("lab.wear")
                     ? std::make_unique<ClumpWear>(ClumpWear::restore(reader, sim, settings))
@@ -105,6 +115,17 @@ WornSample loadWornSample(const std::filesystem::path& path, int threads,
               worn.test.initialVolume > 0 && worn.test.rows.size() % columns == 0 &&
               !worn.test.rows.empty()))
             t.fail("the shear test state is inconsistent");
+    }
+    if (reader.hasSection(kStageSection)) {
+        CheckpointSectionReader t = reader.section(kStageSection);
+        IsotropicStageState& stage = worn.stage.emplace();
+        t.read(stage.stage);
+        t.read(stage.startTime);
+        t.read(stage.firstStep);
+        t.finish();
+        if (!(!stage.stage.empty() && stage.firstStep >= 0 && stage.firstStep <= sim.stepCount() &&
+              std::isfinite(stage.startTime) && stage.startTime <= sim.time()))
+            t.fail("the isotropic stage state is inconsistent");
     }
     return worn;
 }

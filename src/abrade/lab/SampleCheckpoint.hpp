@@ -4,26 +4,31 @@
 
 #include "abrade/io/CheckpointReader.hpp"
 #include "abrade/io/CheckpointWriter.hpp"
+#include "abrade/lab/IsotropicCompression.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/wear/ClumpWear.hpp"
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace abrade {
 
 /// The checkpoint of a simulation and its cell, assembled in memory, with the wear state when
-/// `wear` is given (section "lab.wear") and the state of a running shear test when `test` is
-/// (section "lab.shear-test").
+/// `wear` is given (section "lab.wear"), the state of a running shear test when `test` is
+/// (section "lab.shear-test") and that of a running isotropic stage when `stage` is (section
+/// "lab.isotropic-stage").
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
                                   const ClumpWear* wear = nullptr,
-                                  const ShearTestState* test = nullptr);
+                                  const ShearTestState* test = nullptr,
+                                  const IsotropicStageState* stage = nullptr);
 
-/// Writes sampleCheckpoint(sim, cell, wear, test) to `path` atomically.
+/// Writes sampleCheckpoint(sim, cell, wear, test, stage) to `path` atomically.
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
                           const TriaxialCell& cell, const ClumpWear* wear = nullptr,
-                          const ShearTestState* test = nullptr);
+                          const ShearTestState* test = nullptr,
+                          const IsotropicStageState* stage = nullptr);
 
 /// A simulation and its cell read back from `path` (the report is not stored), with
 /// `threads` worker threads. Throws InputError naming the file for a missing, corrupted,
@@ -40,10 +45,12 @@ struct WornSample {
     std::unique_ptr<ClumpWear> wear;
     /// The running shear test saved with it, or a fresh state (a stage checkpoint).
     ShearTestState test;
+    /// The running isotropic stage saved with it, if any.
+    std::optional<IsotropicStageState> stage;
 };
 
 /// loadSampleCheckpoint, and the wear state with `settings`. Throws InputError naming the
-/// file for a damaged or mismatched wear section.
+/// file for a damaged or mismatched wear section, or an inconsistent test or stage state.
 WornSample loadWornSample(const std::filesystem::path& path, int threads,
                           const WearSettings& settings);
 

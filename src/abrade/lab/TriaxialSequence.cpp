@@ -1,5 +1,6 @@
 #include "abrade/lab/TriaxialSequence.hpp"
 
+#include "abrade/core/Error.hpp"
 #include "abrade/io/AtomicFile.hpp"
 #include "abrade/io/CsvSeries.hpp"
 #include "abrade/io/SimulationFrame.hpp"
@@ -93,6 +94,11 @@ std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
     return series.folder / (stage.name + ".ckpt");
 }
 
+std::filesystem::path runningStageCheckpointPath(const SeriesLayout& series,
+                                                 const IsotropicStageConfig& stage) {
+    return series.folder / (stage.name + ".running.ckpt");
+}
+
 std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTestConfig& test) {
     return series.folder / test.name / "series.csv";
 }
@@ -135,24 +141,49 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
             first = i + 1, from = file;
             progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
                                  file.string()));
+            // Left by a run stopped between the stage's last two writes.
+            std::filesystem::remove(runningStageCheckpointPath(series, config.stages[i]));
             break;
         }
     }
     if (first == config.stages.size()) return;
-    WornSample state = loadWornSample(from, threads, wearConfig);
+    // The next stage continues from its own checkpoint when a run stopped inside it.
+    const IsotropicStageConfig& next = config.stages[first];
+    const std::filesystem::path midway = runningStageCheckpointPath(series, next);
+    const bool continued = resume && std::filesystem::exists(midway);
+    WornSample state = loadWornSample(continued ? midway : from, threads, wearConfig);
+    if (continued) {
+        if (!state.stage || state.stage->stage != next.name)
+            throw InputError(fmt::format("{}: not a checkpoint of stage '{}' (it holds no state "
+                                         "of that stage); remove it to make the stage again",
+                                         midway.string(), next.name));
+        progress(fmt::format("[{}/{}] continued from {} (step {}, {:.4f} s into the stage)",
+                             series.name, next.name, midway.string(), state.sample.sim->stepCount(),
+                             state.sample.sim->time() - state.stage->startTime));
+    }
     const ProgressSink inSeries = seriesProgress(series, progress);
     for (std::size_t i = first; i < config.stages.size(); ++i) {
         const IsotropicStageConfig& stage = config.stages[i];
         Simulation& sim = *state.sample.sim;
         const std::filesystem::path folder = series.folder / stage.name;
-        const IsotropicResult r = runStage(
-            fmt::format("stage '{}'", stage.name), (series.subfolder / stage.name).string(),
-            state.sample, [&] {
-                return compressIsotropically(sim, state.sample.cell, stage, servo, *state.wear,
-                                             inSeries);
-            });
+        const std::filesystem::path running = runningStageCheckpointPath(series, stage);
+        const IsotropicCheckpoints checkpoints{[&](const IsotropicStageState& now) {
+                                                   saveSampleCheckpoint(
+                                                       running, sim, state.sample.cell,
+                                                       state.wear.get(), nullptr, &now);
+                                               },
+                                               config.output.checkpointInterval};
+        const IsotropicStageState start =
+            i == first && continued ? *state.stage : IsotropicStageState{};
+        const IsotropicResult r =
+            runStage(fmt::format("stage '{}'", stage.name),
+                     (series.subfolder / stage.name).string(), state.sample, [&] {
+                         return compressIsotropically(sim, state.sample.cell, stage, servo,
+                                                      *state.wear, inSeries, start, checkpoints);
+                     });
         saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
                              state.wear.get());
+        std::filesystem::remove(running);
         progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
                              "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa, mass "
                              "lost {:.4g}%",

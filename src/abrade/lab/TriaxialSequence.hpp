@@ -43,6 +43,9 @@ std::filesystem::path preparationCheckpointPath(const std::filesystem::path& out
 /// SERIES/<stage>.ckpt.
 std::filesystem::path stageCheckpointPath(const SeriesLayout& series,
                                           const IsotropicStageConfig& stage);
+/// SERIES/<stage>.running.ckpt: the checkpoint of a running isotropic stage.
+std::filesystem::path runningStageCheckpointPath(const SeriesLayout& series,
+                                                 const IsotropicStageConfig& stage);
 /// SERIES/<test>/series.csv: the complete series of a test.
 std::filesystem::path testSeriesPath(const SeriesLayout& series, const ShearTestConfig& test);
 
@@ -53,10 +56,12 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
                          bool resume, const ProgressSink& progress);
 
 /// Runs the isotropic stages of series `series` in order from the sample checkpoint, with
-/// that series' wear, writing each stage's checkpoint. With `resume`, a checkpoint already
-/// on disk is loaded instead of being made again (the run is deterministic, so the result
-/// is the same bit for bit). A NumericalFault becomes a StageFault naming the stage
-/// (lab/StageFault.hpp).
+/// that series' wear, writing each stage's checkpoint, and meanwhile its running checkpoint
+/// every output.checkpointInterval steps (removed once the stage is done). With `resume`, a
+/// stage checkpoint already on disk is loaded instead of being made again, and a stage
+/// stopped midway continues from its running checkpoint (the run is deterministic, so the
+/// result is the same bit for bit; InputError for a running checkpoint of another stage). A
+/// NumericalFault becomes a StageFault naming the stage (lab/StageFault.hpp).
 void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
                         const std::filesystem::path& out, bool resume, const ServoSettings& servo,
                         const ProgressSink& progress);
