@@ -137,7 +137,7 @@ enable_testing()
 gtest_discover_tests(abrade_sanitized_tests TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS sanitize TIMEOUT 300)
 
-# The five lab-stage files, which take minutes under the sanitizers: built and run by hand
+# The six lab-stage files, which take minutes under the sanitizers: built and run by hand
 # (`cmake --build --preset fuzz --target abrade_sanitized_lab_tests`, then `ctest --test-dir
 # build/fuzz -L long-asan`), not by CI (docs/reliability.md, "Sanitizers").
 add_library(abrade_sanitized_lab STATIC EXCLUDE_FROM_ALL
@@ -155,7 +155,9 @@ add_executable(abrade_sanitized_lab_tests EXCLUDE_FROM_ALL
   ${ABRADE_UNIT}/lab/SamplePreparationTest.cpp
   ${ABRADE_UNIT}/lab/ShearTestTest.cpp
   ${ABRADE_UNIT}/lab/StageFaultTest.cpp
-  ${ABRADE_UNIT}/lab/WearInShearTest.cpp)
+  ${ABRADE_UNIT}/lab/TriaxialSequenceTest.cpp
+  ${ABRADE_UNIT}/lab/WearInShearTest.cpp
+  ${ABRADE_UNIT}/io/IoTestSupport.cpp)
 abrade_sanitized_test_binary(abrade_sanitized_lab_tests abrade_sanitized_lab test-output-lab)
 # One ctest entry for the whole binary: discovering its tests would need it built, and CI
 # does not build it. The label must not contain "sanitize", which `ctest -L` would match.

@@ -128,7 +128,14 @@ struct CellConfig {
     Real membraneMaxSpeed = 0.02;
     /// Largest speed of a servo-controlled platen, m/s.
     Real platenMaxSpeed = 0.02;
+    /// Verlet skin (m) of the isotropic stages and the shear tests, > 0; std::nullopt:
+    /// kStageSkinOfMedianRadius × the median sphere radius (docs/engine.md, "Verlet skin").
+    std::optional<Real> skin;
 };
+
+/// The default skin of the triaxial stages over the median sphere radius: their motion is a
+/// small fraction of the deposition's, so the thinner list pays for its more frequent builds.
+inline constexpr Real kStageSkinOfMedianRadius = 0.02;
 
 /// [wear]: the paper's abrasion (paper §3, physics.md §9; docs/wear.md).
 struct WearConfig {

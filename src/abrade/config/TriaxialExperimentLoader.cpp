@@ -153,7 +153,7 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
     cell.platenMaterial = particleMaterial;
     const std::optional<TomlReader> section = root.optionalTable(
         "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material",
-                 "servo_relaxation", "membrane_max_speed", "platen_max_speed"});
+                 "servo_relaxation", "membrane_max_speed", "platen_max_speed", "skin"});
     if (!section || !section->has("membrane_material"))
         cell.membraneMaterial = addFrictionlessMembrane(materials, particleMaterial);
     if (!section) return cell;
@@ -169,6 +169,7 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
                                 .value_or(cell.membraneMaxSpeed);
     cell.platenMaxSpeed = section->optionalReal("platen_max_speed", Interval::positive())
                               .value_or(cell.platenMaxSpeed);
+    cell.skin = section->optionalReal("skin", Interval::positive());
     return cell;
 }
 

@@ -20,6 +20,12 @@ int threadsOf(const RunConfig& run) {
     return runSettings(run).threads;
 }
 
+/// Sets the Verlet skin of the isotropic stages and the tests (CellConfig::skin) at the start
+/// of one: the sample's was chosen for its deposition.
+void useStageSkin(Simulation& sim, const CellConfig& cell) {
+    sim.setSkin(cell.skin.value_or(kStageSkinOfMedianRadius * sim.medianSphereRadius()));
+}
+
 /// Writes particles.vtu and walls.vtu of a frame into `folder` (with `prefix` before the
 /// names when given).
 void writeFrame(Simulation& sim, const TriaxialCell& cell, const std::filesystem::path& folder,
@@ -173,8 +179,9 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                                        state.wear.get(), nullptr, &now);
                                                },
                                                config.output.checkpointInterval};
-        const IsotropicStageState start =
-            i == first && continued ? *state.stage : IsotropicStageState{};
+        const bool goesOn = i == first && continued;
+        const IsotropicStageState start = goesOn ? *state.stage : IsotropicStageState{};
+        if (!goesOn) useStageSkin(sim, config.cell);
         const IsotropicResult r =
             runStage(fmt::format("stage '{}'", stage.name),
                      (series.subfolder / stage.name).string(), state.sample, [&] {
@@ -206,6 +213,7 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
         loadWornSample(midway ? checkpoint : stageCheckpointPath(series, stage),
                        threadsOf(config.run), wearSettings(config.wear, series.coefficient));
     Simulation& sim = *state.sample.sim;
+    if (!midway) useStageSkin(sim, config.cell);
     const TriaxialCell& cell = state.sample.cell;
     const std::filesystem::path folder = series.folder / test.name;
     std::filesystem::create_directories(folder);

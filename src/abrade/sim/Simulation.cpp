@@ -48,11 +48,24 @@ void Simulation::setDampGravity(bool damped) {
     m_settings.dampGravity = damped;
 }
 
+Real Simulation::medianSphereRadius() const {
+    std::vector<Real> radii;
+    radii.reserve(m_spheres.size());
+    for (const SphereGeometry& g : m_spheres.geometry)
+        if (g.radius > 0) radii.push_back(g.radius);
+    if (radii.empty()) return 0;
+    const auto middle = radii.begin() + std::ptrdiff_t(radii.size() / 2);
+    std::nth_element(radii.begin(), middle, radii.end());
+    return *middle;
+}
+
 void Simulation::setSkin(Real skin) {
     if (!(skin > 0 && std::isfinite(skin)))
         throw std::invalid_argument("skin must be finite and > 0");
     m_settings.skin = skin;
-    m_prepared = false;
+    // Rebuilt now, as at the end of a step, rather than by prepare(): a new skin changes the
+    // candidates, not the time step.
+    if (m_prepared) buildContacts();
 }
 
 BodyId Simulation::addBody(const BodyDescription& d) {
@@ -154,13 +167,8 @@ void Simulation::prepare() {
         // A tenth of the median radius (docs/engine.md, "Verlet skin"): the members of a clump
         // overlap, and its few tiny corner spheres would otherwise make the skin so thin that
         // the list is rebuilt every few steps.
-        std::vector<Real> radii;
-        radii.reserve(m_spheres.size());
-        for (const SphereGeometry& g : m_spheres.geometry)
-            if (g.radius > 0) radii.push_back(g.radius);
-        const auto middle = radii.begin() + std::ptrdiff_t(radii.size() / 2);
-        if (!radii.empty()) std::nth_element(radii.begin(), middle, radii.end());
-        m_settings.skin = radii.empty() ? 1e-3 : 0.1 * *middle;
+        const Real median = medianSphereRadius();
+        m_settings.skin = median > 0 ? 0.1 * median : 1e-3;
     }
     buildContacts();
     if (m_dt == 0 || !m_settings.fixedTimeStep) updateTimeStep();

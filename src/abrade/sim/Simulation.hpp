@@ -56,9 +56,11 @@ public:
     /// Sets SimulationSettings::dampGravity (sample preparation damps gravity so that the
     /// deposited sample can come to rest).
     void setDampGravity(bool damped);
-    /// Sets the Verlet skin, m (SimulationSettings::skin); the contact list is rebuilt before
-    /// the next step. Throws std::invalid_argument unless skin > 0 and finite.
+    /// Sets the Verlet skin, m (SimulationSettings::skin), and rebuilds the contact list with it
+    /// (the time step is kept). Throws std::invalid_argument unless skin > 0 and finite.
     void setSkin(Real skin);
+    /// The median radius of the spheres (those of radius > 0), m; 0 without any.
+    Real medianSphereRadius() const;
     /// Adds a rigid body (a clump of member spheres) and returns its id.
     BodyId addBody(const BodyDescription& body);
     /// Adds a lone sphere body of the material's density.

@@ -54,6 +54,7 @@ TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
     EXPECT_EQ(c.sample.height, 0.45);
     EXPECT_EQ(c.cell.membraneAround * c.cell.membraneRows * 2, 4320);
     EXPECT_EQ(c.cell.platenMaterial, 0);
+    EXPECT_FALSE(c.cell.skin);
     // The membrane: the particles' elastic properties without friction, as a material of its
     // own after the file's.
     ASSERT_EQ(c.materials.size(), 3u);
@@ -78,6 +79,7 @@ TEST(TriaxialExperimentLoader, ReadsStagesTestsAndACustomGrading) {
     const TriaxialExperimentConfig c = parse(kMinimal + R"(
 [cell]
 membrane_material = "latex"
+skin = 1e-4
 
 [[stage]]
 name = "iso30"
@@ -104,6 +106,7 @@ final_axial_strain = 0.05
     EXPECT_EQ(c.tests[0].finalAxialStrain, 0.05);
     EXPECT_EQ(c.tests[0].axialStrainRate, 0.05);
     EXPECT_EQ(c.cell.membraneMaterial, 1);
+    EXPECT_EQ(c.cell.skin, 1e-4);
 
     std::string custom = kMinimal;
     custom.replace(custom.find("count = 700"), 11,
@@ -188,12 +191,12 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
          "[[test]]\nname = \"t\"\nfrom = \"a\"\nstress_controlled_ratio = 0.5\n[sample]",
          "key 'test[0].deviator_rate': missing"},
+        {"[sample]", "[cell]\nskin = 0\n[sample]", "key 'cell.skin': expected a number > 0"},
         {"[sample]", "[cell]\nplaten_material = \"steel\"\n[sample]",
          "key 'cell.platen_material': expected the name of a [[material]]"},
         {"[sample]", "[wear]\ncoefficients = [0, -1e-8]\n[sample]",
          "key 'wear.coefficients[1]': expected a number >= 0"},
-        {"[sample]", "[wear]\ncoefficients = [1e-8, 1e-8]\n[sample]",
-         "key 'wear.coefficients[1]'"},
+        {"[sample]", "[wear]\ncoefficients = [1e-8, 1e-8]\n[sample]", "key 'wear.coefficients[1]'"},
         {"[sample]", "[wear]\ncoefficients = []\n[sample]", "key 'wear.coefficients'"},
         {"[sample]", "[wear]\nbatch_fraction = 0\n[sample]", "key 'wear.batch_fraction'"},
         {"[sample]", "[wear]\ninterval = 0\n[sample]", "key 'wear.interval'"},

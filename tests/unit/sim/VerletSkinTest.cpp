@@ -30,6 +30,7 @@ TEST(VerletSkin, DefaultIsATenthOfTheMedianSphereRadius) {
     const Real radii[] = {4e-3, 100e-3, 1e-3, 3e-3, 2e-3};
     for (int i = 0; i < 5; ++i)
         sim.addSphere(Vec3(i * 1.0, 0, 0), radii[i], m);
+    EXPECT_EQ(sim.medianSphereRadius(), 3e-3);
     sim.timeStep();
     EXPECT_DOUBLE_EQ(sim.settings().skin, 0.1 * 3e-3);
 }
