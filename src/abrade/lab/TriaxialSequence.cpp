@@ -132,32 +132,42 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
     if (config.output.vtk) writeFrame(*sample.sim, sample.cell, out / kSampleFolder);
 }
 
+namespace {
+
+/// The number of stages of `series` already done: those up to the last one whose checkpoint
+/// is on disk (the stages before it are not needed).
+std::size_t stagesOnDisk(const TriaxialExperimentConfig& config, const SeriesLayout& series,
+                         const ProgressSink& progress) {
+    for (std::size_t i = config.stages.size(); i-- > 0;) {
+        const std::filesystem::path file = stageCheckpointPath(series, config.stages[i]);
+        if (!std::filesystem::exists(file)) continue;
+        progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
+                             file.string()));
+        // Left by a run stopped between the stage's last two writes.
+        std::filesystem::remove(runningStageCheckpointPath(series, config.stages[i]));
+        return i + 1;
+    }
+    return 0;
+}
+
+} // namespace
+
 void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayout& series,
                         const std::filesystem::path& out, bool resume, const ServoSettings& servo,
                         const ProgressSink& progress) {
-    const int threads = threadsOf(config.run);
-    const WearSettings wearConfig = wearSettings(config.wear, series.coefficient);
     std::filesystem::create_directories(series.folder);
-    // The last stage already on disk, when resuming: the stages before it are not needed.
-    std::size_t first = 0;
-    std::filesystem::path from = sampleCheckpointPath(out);
-    for (std::size_t i = config.stages.size(); resume && i-- > 0;) {
-        const std::filesystem::path file = stageCheckpointPath(series, config.stages[i]);
-        if (std::filesystem::exists(file)) {
-            first = i + 1, from = file;
-            progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
-                                 file.string()));
-            // Left by a run stopped between the stage's last two writes.
-            std::filesystem::remove(runningStageCheckpointPath(series, config.stages[i]));
-            break;
-        }
-    }
+    const std::size_t first = resume ? stagesOnDisk(config, series, progress) : 0;
     if (first == config.stages.size()) return;
     // The next stage continues from its own checkpoint when a run stopped inside it.
     const IsotropicStageConfig& next = config.stages[first];
     const std::filesystem::path midway = runningStageCheckpointPath(series, next);
     const bool continued = resume && std::filesystem::exists(midway);
-    WornSample state = loadWornSample(continued ? midway : from, threads, wearConfig);
+    const std::filesystem::path from = continued ? midway
+                                       : first > 0
+                                           ? stageCheckpointPath(series, config.stages[first - 1])
+                                           : sampleCheckpointPath(out);
+    WornSample state =
+        loadWornSample(from, threadsOf(config.run), wearSettings(config.wear, series.coefficient));
     if (continued) {
         if (!state.stage || state.stage->stage != next.name)
             throw InputError(fmt::format("{}: not a checkpoint of stage '{}' (it holds no state "
