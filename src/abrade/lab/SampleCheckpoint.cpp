@@ -32,6 +32,13 @@ template <class Archive, class State> void testFields(Archive& a, State& t) {
     a(t.rows);
 }
 
+/// The fields of an IsotropicStageState, in file order, for the writer or the reader.
+template <class Archive, class State> void stageFields(Archive& a, State& s) {
+    a(s.stage);
+    a(s.startTime);
+    a(s.firstStep);
+}
+
 } // namespace
 
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
@@ -54,9 +61,8 @@ CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cel
     }
     if (stage) {
         CheckpointSectionWriter& t = writer.section(kStageSection);
-        t.write(stage->stage);
-        t.write(stage->startTime);
-        t.write(stage->firstStep);
+        auto write = [&](const auto& value) { t.write(value); };
+        stageFields(write, *stage);
     }
     return writer;
 }
@@ -119,9 +125,8 @@ WornSample loadWornSample(const std::filesystem::path& path, int threads,
     if (reader.hasSection(kStageSection)) {
         CheckpointSectionReader t = reader.section(kStageSection);
         IsotropicStageState& stage = worn.stage.emplace();
-        t.read(stage.stage);
-        t.read(stage.startTime);
-        t.read(stage.firstStep);
+        auto read = [&](auto& value) { t.read(value); };
+        stageFields(read, stage);
         t.finish();
         if (!(!stage.stage.empty() && stage.firstStep >= 0 && stage.firstStep <= sim.stepCount() &&
               std::isfinite(stage.startTime) && stage.startTime <= sim.time()))

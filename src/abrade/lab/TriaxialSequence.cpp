@@ -223,6 +223,8 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
         loadWornSample(midway ? checkpoint : stageCheckpointPath(series, stage),
                        threadsOf(config.run), wearSettings(config.wear, series.coefficient));
     Simulation& sim = *state.sample.sim;
+    // From its stage's checkpoint: that stage set the skin already, but a checkpoint made
+    // before cell.skin changed (or before stages had a skin of their own) takes the file's.
     if (!midway) useStageSkin(sim, config.cell);
     const TriaxialCell& cell = state.sample.cell;
     const std::filesystem::path folder = series.folder / test.name;

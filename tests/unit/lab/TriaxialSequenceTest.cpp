@@ -1,8 +1,10 @@
 // The sequence on disk: its isotropic stages and tests run with the triaxial stages' Verlet
-// skin, not the one the sample was deposited with.
+// skin, not the one the sample was deposited with; a running checkpoint that is not its
+// stage's is refused, naming the file.
 
 #include "abrade/lab/TriaxialSequence.hpp"
 
+#include "abrade/core/Error.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 
 #include "unit/lab/SmallSample.hpp"
@@ -12,14 +14,25 @@
 namespace abrade {
 namespace {
 
-TEST(TriaxialSequence, TheStagesRunWithTheStageSkin) {
-    const std::filesystem::path out =
-        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "sequence-skin";
+void quiet(const std::string&) {}
+
+std::filesystem::path freshFolder(const std::string& name) {
+    const std::filesystem::path out = std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / name;
     std::filesystem::remove_all(out);
+    return out;
+}
+
+/// The small sample with one isotropic stage, its sample made in `out`.
+TriaxialExperimentConfig oneStageSampleOnDisk(const std::filesystem::path& out) {
     TriaxialExperimentConfig config = test::smallSample(out);
     config.stages = {test::smallSampleStage()};
-    auto quiet = [](const std::string&) {};
     prepareSampleOnDisk(config, out, false, quiet);
+    return config;
+}
+
+TEST(TriaxialSequence, TheStagesRunWithTheStageSkin) {
+    const std::filesystem::path out = freshFolder("sequence-skin");
+    const TriaxialExperimentConfig config = oneStageSampleOnDisk(out);
     const PreparedSample sample = loadSampleCheckpoint(sampleCheckpointPath(out), 1);
     const Real median = sample.sim->medianSphereRadius();
     // The deposition's default skin: a tenth of the median radius.
@@ -31,6 +44,24 @@ TEST(TriaxialSequence, TheStagesRunWithTheStageSkin) {
         loadSampleCheckpoint(stageCheckpointPath(series, config.stages[0]), 1);
     EXPECT_EQ(stage.sim->settings().skin, kStageSkinOfMedianRadius * median);
     EXPECT_FALSE(std::filesystem::exists(runningStageCheckpointPath(series, config.stages[0])));
+}
+
+TEST(TriaxialSequence, ARunningCheckpointWithoutItsStagesStateIsRefused) {
+    const std::filesystem::path out = freshFolder("sequence-foreign-running");
+    const TriaxialExperimentConfig config = oneStageSampleOnDisk(out);
+    // The sample's checkpoint, which holds no stage state, where the stage's running one goes.
+    const SeriesLayout series = seriesLayouts(config, out).front();
+    const std::filesystem::path running = runningStageCheckpointPath(series, config.stages[0]);
+    std::filesystem::copy_file(sampleCheckpointPath(out), running);
+    try {
+        runIsotropicStages(config, series, out, true, test::smallSampleServo(), quiet);
+        FAIL() << "the running checkpoint was taken";
+    } catch (const InputError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(running.string()), std::string::npos) << message;
+        EXPECT_NE(message.find("not a checkpoint of stage 'iso'"), std::string::npos) << message;
+    }
+    EXPECT_FALSE(std::filesystem::exists(stageCheckpointPath(series, config.stages[0])));
 }
 
 } // namespace
