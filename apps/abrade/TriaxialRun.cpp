@@ -21,6 +21,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -98,7 +99,7 @@ public:
             for (const Job* job : pending)
                 run(*job);
         else
-            runInProcesses(pending);
+            runInProcesses(stagesFirst(pending));
         if (plotRun(m_out) != 0)
             throw NumericalError(fmt::format("the figures and report of {} could not be made "
                                              "(see the message above); rerun `abrade plot {}`",
@@ -131,8 +132,18 @@ private:
                                        m_servo, toStderr);
     }
 
-    /// Runs the jobs in up to options.jobs child processes; a test waits for its series'
-    /// stages. The cores are shared among the jobs.
+    /// The jobs with every series' stages before any test. Each test waits for its series'
+    /// stages, so the stages of the last series would otherwise wait behind the tests of the
+    /// first ones, and its tests would run at the end with a core idle: in the paper's matrix
+    /// (two jobs, three series) that idles a core for about the time of a test.
+    static std::vector<const Job*> stagesFirst(std::vector<const Job*> jobs) {
+        std::stable_partition(jobs.begin(), jobs.end(),
+                              [](const Job* job) { return job->test < 0; });
+        return jobs;
+    }
+
+    /// Runs the jobs in up to options.jobs child processes, in their order as each process
+    /// ends; a test waits for its series' stages. The cores are shared among the jobs.
     void runInProcesses(const std::vector<const Job*>& pending) {
         const int threadsPerJob = std::max(1, runSettings(m_config.run).threads / m_options.jobs);
         std::vector<bool> stagesDone(m_series.size(), true), started(pending.size(), false);
@@ -148,6 +159,7 @@ private:
                 if (started[i] || (job.test >= 0 && !stagesDone[job.series])) continue;
                 started[i] = true;
                 running.emplace_back(startJob(m_options, m_out, threadsPerJob, job.id), &job);
+                toStderr(fmt::format("[run] started {}", job.id));
             }
             if (running.empty()) break; // only tests of failed series are left
             int status = 0;

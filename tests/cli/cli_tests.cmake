@@ -59,6 +59,14 @@ add_test(NAME cli_triaxial_jobs_and_resume
                  -P ${ABRADE_CLI_DIR}/expect_triaxial_resume.cmake)
 set_tests_properties(cli_triaxial_jobs_and_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
+# With --jobs 2, every series' stages start before any test, so no series waits behind the
+# tests of another.
+add_test(NAME cli_triaxial_stages_before_tests
+         COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
+                 -DINPUT=${ABRADE_CLI_DIR}/good/triaxial-three-series.toml
+                 -DOUT=${ABRADE_CLI_OUT}/three_series -P ${ABRADE_CLI_DIR}/expect_stages_first.cmake)
+set_tests_properties(cli_triaxial_stages_before_tests PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
 # The figures and report tool on synthetic runs whose verdicts are known (tools/, Python).
 add_test(NAME plot_tool COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/test_abrade_plot.py)
 
