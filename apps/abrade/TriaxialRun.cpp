@@ -73,8 +73,9 @@ public:
         for (std::size_t s = 0; s < m_series.size(); ++s) {
             m_jobs.push_back(Job{s, -1, m_series[s].name});
             for (std::size_t t = 0; t < m_config.tests.size(); ++t)
-                m_jobs.push_back(
-                    Job{s, int(t), m_series[s].name + "/" + m_config.tests[t].name});
+                if (m_config.tests[t].runsInSeries(m_series[s].coefficient))
+                    m_jobs.push_back(
+                        Job{s, int(t), m_series[s].name + "/" + m_config.tests[t].name});
         }
     }
 

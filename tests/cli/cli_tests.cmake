@@ -60,7 +60,7 @@ add_test(NAME cli_triaxial_jobs_and_resume
 set_tests_properties(cli_triaxial_jobs_and_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 
 # With --jobs 2, every series' stages start before any test, so no series waits behind the
-# tests of another.
+# tests of another; a test restricted to one series runs in that one only.
 add_test(NAME cli_triaxial_stages_before_tests
          COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade>
                  -DINPUT=${ABRADE_CLI_DIR}/good/triaxial-three-series.toml

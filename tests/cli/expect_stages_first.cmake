@@ -1,5 +1,6 @@
 # Runs three series with --jobs 2 and checks from the parent's "[run] started JOB" lines that
-# every series' stages started before any test (a test's id is SERIES/TEST).
+# every series' stages started before any test (a test's id is SERIES/TEST), and that the
+# test restricted to k = 0 ran there only and is in run.json there only, with its rate.
 #
 #   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> -P expect_stages_first.cmake
 
@@ -11,8 +12,9 @@ if(NOT code EQUAL 0)
 endif()
 string(REGEX MATCHALL "\\[run\\] started [^\n]+" starts "${messages}")
 list(LENGTH starts count)
-if(NOT count EQUAL 6)
-  message(FATAL_ERROR "expected 6 jobs started (3 series, 3 tests), found ${count}:\n${messages}")
+if(NOT count EQUAL 7)
+  message(FATAL_ERROR "expected 7 jobs started (3 series, 3 + 1 tests), found ${count}:\n"
+                      "${messages}")
 endif()
 set(test_seen FALSE)
 foreach(start IN LISTS starts)
@@ -22,3 +24,20 @@ foreach(start IN LISTS starts)
     message(FATAL_ERROR "a series' stages started after a test:\n${starts}")
   endif()
 endforeach()
+
+if(NOT EXISTS "${OUT}/k0/shear5-half-rate/series.csv")
+  message(FATAL_ERROR "the k = 0 series did not run shear5-half-rate")
+endif()
+foreach(series k1e-07 k1e-06)
+  if(EXISTS "${OUT}/${series}/shear5-half-rate")
+    message(FATAL_ERROR "${series} ran shear5-half-rate, a test of the k = 0 series only")
+  endif()
+endforeach()
+file(READ "${OUT}/run.json" manifest)
+string(REGEX MATCHALL "\"name\": \"shear5-half-rate\"[^}]*" entries "${manifest}")
+list(LENGTH entries count)
+if(NOT count EQUAL 1 OR NOT entries MATCHES "\"from\": \"iso5\"" OR
+   NOT entries MATCHES "\"axial_strain_rate\": 0.1,")
+  message(FATAL_ERROR "expected one run.json entry of shear5-half-rate, from iso5 at 0.1 /s:\n"
+                      "${manifest}")
+endif()

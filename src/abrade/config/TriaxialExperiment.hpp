@@ -6,6 +6,7 @@
 #include "abrade/config/Experiment.hpp"
 #include "abrade/lab/Grading.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -109,6 +110,17 @@ struct ShearTestConfig {
     Real finalAxialStrain = 0.10;
     /// A measurement row every this much axial strain (fraction), > 0.
     Real outputInterval = 5e-4;
+    /// The series that run it, by their wear coefficients (each one of [wear]'s); empty:
+    /// every series. A test at half the rate in one series checks that the shear is
+    /// quasi-static without running it in all (physics.md §7).
+    std::vector<Real> wearCoefficients;
+
+    /// Whether the series of wear coefficient `k` runs this test.
+    bool runsInSeries(Real k) const {
+        return wearCoefficients.empty() ||
+               std::find(wearCoefficients.begin(), wearCoefficients.end(), k) !=
+                   wearCoefficients.end();
+    }
 };
 
 /// [cell]: the triaxial cell (physics.md §7).

@@ -7,7 +7,9 @@
 #include "abrade/core/Error.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <limits>
 
 namespace abrade {
@@ -207,15 +209,31 @@ std::vector<IsotropicStageConfig> parseStages(const TomlReader& root) {
     return stages;
 }
 
-/// [[test]] (optional).
+/// The array `key` of `table`: wear coefficients (m²/N), each >= 0 and given once.
+std::vector<Real> distinctCoefficients(const TomlReader& table, std::string_view key) {
+    std::vector<Real> coefficients;
+    const toml::array& values = table.array(key);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const std::string path = fmt::format("{}[{}]", table.keyPath(key), i);
+        const Real k = table.realAt(*values.get(i), path, Interval::nonNegative());
+        if (std::find(coefficients.begin(), coefficients.end(), k) != coefficients.end())
+            table.failAt(*values.get(i), path, "expected a coefficient not given before");
+        coefficients.push_back(k);
+    }
+    return coefficients;
+}
+
+/// [[test]] (optional), in the series of `wear`.
 std::vector<ShearTestConfig> parseTests(const TomlReader& root,
-                                        const std::vector<IsotropicStageConfig>& stages) {
+                                        const std::vector<IsotropicStageConfig>& stages,
+                                        const WearConfig& wear) {
     std::vector<ShearTestConfig> tests;
     if (!root.has("test")) return tests;
     std::vector<std::string> names;
     for (const TomlReader& entry :
          root.tables("test", {"name", "from", "stress_controlled_ratio", "deviator_rate",
-                              "axial_strain_rate", "final_axial_strain", "output_interval"})) {
+                              "axial_strain_rate", "final_axial_strain", "output_interval",
+                              "wear_coefficients"})) {
         ShearTestConfig test;
         test.name = entry.string("name");
         requireUniqueName(entry, names, test.name, "[[test]]");
@@ -237,6 +255,15 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
             entry.optionalReal("final_axial_strain", kOpenFraction).value_or(test.finalAxialStrain);
         test.outputInterval =
             entry.optionalReal("output_interval", kOpenFraction).value_or(test.outputInterval);
+        if (entry.has("wear_coefficients")) {
+            test.wearCoefficients = distinctCoefficients(entry, "wear_coefficients");
+            for (Real k : test.wearCoefficients)
+                if (std::find(wear.coefficients.begin(), wear.coefficients.end(), k) ==
+                    wear.coefficients.end())
+                    entry.fail("wear_coefficients",
+                               fmt::format("expected coefficients of [wear] ({}), found {:g}",
+                                           fmt::join(wear.coefficients, ", "), k));
+        }
         tests.push_back(std::move(test));
     }
     return tests;
@@ -262,18 +289,8 @@ WearConfig parseWear(const TomlReader& root) {
         "wear", {"coefficients", "batch_fraction", "interval", "realise_interval", "abrade_walls",
                  "volume_tolerance"});
     if (!section) return wear;
-    if (section->has("coefficients")) {
-        wear.coefficients.clear();
-        const toml::array& values = section->array("coefficients");
-        for (std::size_t i = 0; i < values.size(); ++i) {
-            const std::string path = fmt::format("{}[{}]", section->keyPath("coefficients"), i);
-            const Real k = section->realAt(*values.get(i), path, Interval::nonNegative());
-            for (Real earlier : wear.coefficients)
-                if (earlier == k)
-                    section->failAt(*values.get(i), path, "a coefficient not given before");
-            wear.coefficients.push_back(k);
-        }
-    }
+    if (section->has("coefficients"))
+        wear.coefficients = distinctCoefficients(*section, "coefficients");
     wear.batchFraction =
         section->optionalReal("batch_fraction", Interval{0, 1, false, true})
             .value_or(wear.batchFraction);
@@ -309,8 +326,8 @@ TriaxialExperimentConfig parseTriaxialExperiment(std::string_view text,
     config.sample = parseSample(root);
     config.cell = parseCell(root, config.materials, config.particles.material);
     config.stages = parseStages(root);
-    config.tests = parseTests(root, config.stages);
     config.wear = parseWear(root);
+    config.tests = parseTests(root, config.stages, config.wear);
     config.output = parseOutput(root);
     return config;
 }

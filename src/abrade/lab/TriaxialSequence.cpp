@@ -271,13 +271,17 @@ void writeRunManifest(const TriaxialExperimentConfig& config, const std::filesys
     for (std::size_t s = 0; s < layouts.size(); ++s) {
         json += fmt::format("{}\n  {{\"name\": {}, \"wear_coefficient\": {},\n   \"tests\": [",
                             s ? "," : "", jsonString(layouts[s].name), layouts[s].coefficient);
-        for (std::size_t t = 0; t < config.tests.size(); ++t) {
-            const ShearTestConfig& test = config.tests[t];
+        bool first = true;
+        for (const ShearTestConfig& test : config.tests) {
+            if (!test.runsInSeries(layouts[s].coefficient)) continue;
             const std::string csv =
                 std::filesystem::relative(testSeriesPath(layouts[s], test), out).generic_string();
-            json += fmt::format("{}\n    {{\"name\": {}, \"confining_pressure\": {}, \"csv\": {}}}",
-                                t ? "," : "", jsonString(test.name),
-                                config.stages[test.fromStage].pressure, jsonString(csv));
+            const IsotropicStageConfig& stage = config.stages[test.fromStage];
+            json += fmt::format("{}\n    {{\"name\": {}, \"from\": {}, \"confining_pressure\": "
+                                "{}, \"axial_strain_rate\": {}, \"csv\": {}}}",
+                                first ? "" : ",", jsonString(test.name), jsonString(stage.name),
+                                stage.pressure, test.axialStrainRate, jsonString(csv));
+            first = false;
         }
         json += "]}";
     }

@@ -138,6 +138,35 @@ abrade_walls = true
     EXPECT_EQ(c.wear.volumeTolerance, 0.01);
 }
 
+// A test may run in some series only: a slower repeat of one test checks the rate.
+TEST(TriaxialExperimentLoader, ATestRunsInTheSeriesItNames) {
+    const TriaxialExperimentConfig c = parse(kMinimal + R"(
+[[stage]]
+name = "iso60"
+type = "isotropic"
+pressure = 60e3
+
+[[test]]
+name = "p60"
+from = "iso60"
+
+[[test]]
+name = "p60-half-rate"
+from = "iso60"
+axial_strain_rate = 0.025
+wear_coefficients = [0]
+
+[wear]
+coefficients = [0, 1e-7]
+)");
+    ASSERT_EQ(c.tests.size(), 2u);
+    EXPECT_TRUE(c.tests[0].runsInSeries(0.0));
+    EXPECT_TRUE(c.tests[0].runsInSeries(1e-7));
+    EXPECT_EQ(c.tests[1].wearCoefficients, std::vector<Real>{0.0});
+    EXPECT_TRUE(c.tests[1].runsInSeries(0.0));
+    EXPECT_FALSE(c.tests[1].runsInSeries(1e-7));
+}
+
 // The shipped experiment files load, and the paper's is the matrix of issue 6: three
 // pressures, a test from each, three wear coefficients, 600 clumps of the default template.
 TEST(TriaxialExperimentLoader, TheExamplesLoad) {
@@ -191,6 +220,14 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
          "[[test]]\nname = \"t\"\nfrom = \"a\"\nstress_controlled_ratio = 0.5\n[sample]",
          "key 'test[0].deviator_rate': missing"},
+        {"[sample]",
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
+         "[[test]]\nname = \"t\"\nfrom = \"a\"\nwear_coefficients = [1e-8]\n[sample]",
+         "key 'test[0].wear_coefficients': expected coefficients of [wear] (0), found 1e-08"},
+        {"[sample]",
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
+         "[[test]]\nname = \"t\"\nfrom = \"a\"\nwear_coefficients = [0, 0]\n[sample]",
+         "key 'test[0].wear_coefficients[1]': expected a coefficient not given before"},
         {"[sample]", "[cell]\nskin = 0\n[sample]", "key 'cell.skin': expected a number > 0"},
         {"[sample]", "[cell]\nplaten_material = \"steel\"\n[sample]",
          "key 'cell.platen_material': expected the name of a [[material]]"},
