@@ -1,6 +1,7 @@
 """The paper's findings (a)–(e) (issue 6) evaluated on a run: each gives its criterion, the
 numbers measured from the CSVs and a verdict, and for a finding not reproduced the likely
-reasons the same CSVs point to. The criteria and why they were chosen are in
+reasons the same CSVs point to. Beside them, the simulation's own quasi-static check: a shear
+repeated at a lower rate must give the same q/p. The criteria and why they were chosen are in
 docs/plots-and-report.md; the thresholds are the constants below.
 """
 
@@ -12,8 +13,13 @@ from abrade_rundata import common_grid, min_volume_index, on_grid
 
 REPRODUCED = "reproduced"
 NOT_REPRODUCED = "not reproduced"
+QUASI_STATIC = "quasi-static"
+NOT_QUASI_STATIC = "not quasi-static"
+# The verdicts after which the report lists the likely reasons.
+FAILED = (NOT_REPRODUCED, NOT_QUASI_STATIC)
 
-# (a), (e): curves or values "the same" when within this fraction of their mean.
+# (a), (e), quasi-static check: curves or values "the same" when within this fraction of their
+# mean (the check: of the faster test's curve; the issue's ±5 %).
 SAME_TOLERANCE = 0.05
 # (a): εv curves "the same" when within this fraction of the mean curve's excursion.
 VOLUME_TOLERANCE = 0.10
@@ -25,7 +31,7 @@ EARLY_UNTIL = 0.02
 RATIO_TOLERANCE = 0.30
 # (d): the paper's bound on the total mass lost (% of the sample mass).
 MASS_LIMIT_PCT = 0.5
-# Reasons: a shear is quasi-static below this inertial number (physics.md §7).
+# Reasons, quasi-static check: a shear is quasi-static below this inertial number (physics.md §7).
 QUASI_STATIC_INERTIAL = 1e-3
 # Reasons: a difference of smoothed curves within this many times the scatter of the raw q/p
 # about its moving average is the noise of one sample (the ±4-point average divides the
@@ -40,7 +46,8 @@ def not_evaluated(missing):
 
 @dataclass
 class Finding:
-    """One finding: the paper's claim, the criterion, the measured numbers and the verdict."""
+    """One finding: the paper's claim, the criterion, the measured numbers and the verdict.
+    The quasi-static check is one too, with the simulation's claim and no key."""
 
     key: str
     claim: str
@@ -96,10 +103,17 @@ def ratio_scatter(test):
     return float(np.sqrt(np.mean((raw - smooth) ** 2)) / np.mean(smooth))
 
 
-def noise_reason(tests, deviation, what):
-    """Whether a relative `deviation` of smoothed q/p values of `tests` is within the noise."""
+def noise_times(tests, deviation):
+    """(noise, deviation / noise) for a relative `deviation` of smoothed q/p values: the noise
+    is the largest ratio_scatter of `tests`, so that tests are judged by the noisiest."""
     scatter = max(ratio_scatter(t) for t in tests)
-    times = deviation / scatter if scatter > 0 else float("inf")
+    return scatter, deviation / scatter if scatter > 0 else float("inf")
+
+
+def noise_reason(tests, deviation, what, dependence="the pressure"):
+    """Whether a relative `deviation` of smoothed q/p values of `tests` is within the noise;
+    beyond it, `dependence` names what a real difference would depend on."""
+    scatter, times = noise_times(tests, deviation)
     if times <= NOISE_FACTOR:
         return (f"noise of the sample: the raw q/p scatters by {scatter:.1%} (rms) about its "
                 f"moving average, and {what} of {deviation:.1%} is {times:.1f} times that; a "
@@ -107,7 +121,7 @@ def noise_reason(tests, deviation, what):
     return (f"not row-to-row noise: {what} of {deviation:.1%} is {times:.1f} times the "
             f"{scatter:.1%} (rms) scatter of the raw q/p about its moving average, so the "
             f"curves differ over many rows, as the fabrics of a sample of few particles do or "
-            f"as a real dependence on the pressure would")
+            f"as a real dependence on {dependence} would")
 
 
 def rate_reason(tests):
@@ -368,6 +382,107 @@ def finding_e(run):
         f.verdict = not_evaluated("no series with two tests whose volume turns")
     else:
         f.verdict = REPRODUCED if all(evaluated) else NOT_REPRODUCED
+    return f
+
+
+def largest_inertial(test):
+    """The largest inertial number a test reaches, over all its rows."""
+    return float(np.max(test.column("inertial_number")))
+
+
+def rate_difference(check, main):
+    """(εa grid, |Δ q/p| / q/p of the main test, pointwise) of the smoothed q/p of a rate check
+    and its main test from COMPARE_FROM on, over the range both cover; the grid has fewer
+    than two points when they do not both go beyond COMPARE_FROM."""
+    grid = common_grid([check, main])
+    late = grid[grid >= COMPARE_FROM]
+    if len(late) < 2:
+        return late, np.array([])
+    reference = on_grid(main, "stress_ratio", late)
+    return late, np.abs(on_grid(check, "stress_ratio", late) - reference) / reference
+
+
+def too_fast_reason(test, inertial):
+    """A reason when `test` reaches an inertial number above the limit, with the rate that
+    would bring its largest I to the limit (I grows as ε̇ at a given p′)."""
+    if inertial <= QUASI_STATIC_INERTIAL:
+        return None
+    return (f"shear too fast: {test.series}/{test.name} at {test.rate_text()} reaches an "
+            f"inertial number of {inertial:.2g}, above {QUASI_STATIC_INERTIAL:g}; I grows as "
+            f"ε̇ (I = ε̇ d √(ρ/p′)), so at "
+            f"{test.axial_strain_rate * QUASI_STATIC_INERTIAL / inertial:.2g} /s or less it "
+            f"would stay within the limit")
+
+
+def shorter(check, main):
+    """The test of a pair that stops first."""
+    return min((check, main), key=lambda t: t.axial[-1])
+
+
+def pair_text(check, main):
+    """How the report names a rate check and its main test: series, σ3, stage and rates."""
+    return (f"{check.series} σ3 = {kpa(main)}"
+            + (f" from {main.stage}" if main.stage is not None else "")
+            + f": {main.name} at {main.rate_text()} and {check.name} at {check.rate_text()}")
+
+
+def check_rate(f, check, main):
+    """Compares one rate check with its main test, adding the numbers and reasons to `f`;
+    returns whether the pair is quasi-static, or None when it cannot be compared."""
+    pair = pair_text(check, main)
+    late, relative = rate_difference(check, main)
+    if not relative.size:
+        first = shorter(check, main)
+        f.numbers.append(f"{pair}: not compared, {first.name} stops at εa = "
+                         f"{pct(first.axial[-1])}, not beyond {pct(COMPARE_FROM)}")
+        return None
+    worst = int(np.argmax(relative))
+    difference = float(relative[worst])
+    scatter, times = noise_times([main, check], difference)
+    f.numbers.append(f"{pair}, over εa {pct(late[0])}–{pct(late[-1])}: largest q/p difference "
+                     f"{difference:.1%} of {main.name}'s (at εa = {pct(late[worst])}), "
+                     f"{times:.1f} times the noise ({scatter:.1%} rms scatter of the raw q/p "
+                     f"about its moving average)")
+    inertial = [(largest_inertial(t), t) for t in (main, check)]
+    f.numbers.append(f"{pair}: largest inertial number "
+                     + " and ".join(f"{value:.2g} ({t.name})" for value, t in inertial))
+    if difference > SAME_TOLERANCE:
+        add_reasons(f, [noise_reason([main, check], difference,
+                                     f"{check.series}/{check.name}'s largest q/p difference",
+                                     dependence="the rate")])
+    add_reasons(f, [too_fast_reason(t, value) for value, t in inertial])
+    return difference <= SAME_TOLERANCE and all(v <= QUASI_STATIC_INERTIAL for v, _ in inertial)
+
+
+def quasi_static(run):
+    """The simulation's check (not the paper's): each test repeated at a lower rate gives the
+    q/p of its main test, and no test of a pair is fast. Any failing pair decides the verdict,
+    then any pair too short to compare."""
+    f = Finding("", f"The shear is quasi-static: a lower shear rate changes q/p by less than "
+                    f"±{SAME_TOLERANCE:.0%}, and the inertial number stays at or below "
+                    f"{QUASI_STATIC_INERTIAL:g} (physics.md §7)",
+                f"for each rate check (a test sheared from the same isotropic stage as its "
+                f"series' main test, at a lower rate), over the εa range both tests cover from "
+                f"εa = {pct(COMPARE_FROM)} on, the rate check's q/p (±4-point moving average) "
+                f"lies within ±{SAME_TOLERANCE:.0%} of the main test's at every εa (pointwise, "
+                f"relative to the main test's q/p there), and the inertial number of neither "
+                f"test exceeds {QUASI_STATIC_INERTIAL:g}; the noise the difference is compared "
+                f"with (reported, not judged) is the larger rms scatter of the two raw q/p "
+                f"about their moving averages (εa ≥ {pct(COMPARE_FROM)})")
+    pairs = run.rate_checks()
+    if not pairs:
+        f.verdict = not_evaluated("no test repeated at a lower rate")
+        return f
+    results = [check_rate(f, check, main) for check, main in pairs]
+    short = [shorter(check, main) for (check, main), result in zip(pairs, results)
+             if result is None]
+    if False in results:
+        f.verdict = NOT_QUASI_STATIC
+    elif short:
+        f.verdict = not_evaluated(f"q/p beyond εa = {pct(COMPARE_FROM)} in "
+                                  + ", ".join(f"{t.series}/{t.name}" for t in short))
+    else:
+        f.verdict = QUASI_STATIC
     return f
 
 

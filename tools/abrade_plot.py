@@ -4,9 +4,10 @@
 Usage: abrade_plot.py RUN_DIR   (also run by `abrade plot RUN_DIR`)
 
 Reads RUN_DIR/run.json and the series.csv of each test, writes RUN_DIR/figures/*.png (the
-equivalents of the paper's Figs. 6–10) and RUN_DIR/report.md (a table of the run and the
-findings (a)–(e) evaluated from the CSVs). Bad input: one message naming the file (and line
-and column), exit code 2, nothing written. See docs/plots-and-report.md.
+equivalents of the paper's Figs. 6–10) and RUN_DIR/report.md (a table of the run, the
+findings (a)–(e) evaluated from the CSVs and the quasi-static check of the shear rate). Bad
+input: one message naming the file (and line and column), exit code 2, nothing written. See
+docs/plots-and-report.md.
 """
 
 import io
@@ -23,7 +24,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
-from abrade_findings import NOT_REPRODUCED, evaluate, k_text, pct
+from abrade_findings import FAILED, evaluate, k_text, pct, quasi_static
 from abrade_rundata import InputError, load_run, min_volume_index
 
 EXIT_INPUT_ERROR = 2
@@ -65,13 +66,25 @@ def save(fig, folder, name):
     return name
 
 
+def draw_test(top, bottom, test, label, **style):
+    """One test's raw q/p (top) and εv (bottom) in one colour; returns the colour."""
+    line, = top.plot(100 * test.axial, test.column("stress_ratio"), lw=0.9, label=label,
+                     **style)
+    style["color"] = line.get_color()
+    bottom.plot(100 * test.axial, 100 * test.column("volumetric_strain"), lw=0.9, label=label,
+                **style)
+    return line.get_color()
+
+
 def series_figure(series, folder):
-    """Figs. 6, 7, 9: q/p (top) and εv (bottom) against εa, one line per σ3."""
+    """Figs. 6, 7, 9: q/p (top) and εv (bottom) against εa, one line per σ3; a rate check
+    dashed in its main test's colour, both labelled with their rates to tell them apart."""
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.0, 6.4), sharex=True)
     for test in series.tests:
-        top.plot(100 * test.axial, test.column("stress_ratio"), lw=0.9, label=test.label())
-        bottom.plot(100 * test.axial, 100 * test.column("volumetric_strain"), lw=0.9,
-                    label=test.label())
+        checks = series.checks_of(test)
+        colour = draw_test(top, bottom, test, test.rate_label() if checks else test.label())
+        for check in checks:
+            draw_test(top, bottom, check, check.rate_label(), ls="--", color=colour)
     top.set_ylabel(LABEL_RATIO)
     bottom.set_ylabel(LABEL_VOLUME)
     bottom.set_xlabel(LABEL_AXIAL)
@@ -137,7 +150,8 @@ def draw_figures(run, folder):
     """Every figure into folder; returns [(file name, caption)]."""
     figures = [(series_figure(s, folder),
                 f"k = {k_text(s.wear_coefficient)} ({paper_figure(s.wear_coefficient)}): "
-                f"stress ratio and volumetric strain (contraction positive)")
+                f"stress ratio and volumetric strain (contraction positive)"
+                + ("; dashed: the same shear at a lower rate" if s.rate_checks else ""))
                for s in run.series if s.tests]
     figures.append((friction_figure(run, folder),
                     "Fig. 8 equivalent: mobilised friction sin φ_mob = (σ1 − σ3)/(σ1 + σ3), "
@@ -147,7 +161,7 @@ def draw_figures(run, folder):
     return figures
 
 
-def test_row(test):
+def test_row(test, rate_check=False):
     """The report's table row of one test (peak and minimum volume on smoothed curves)."""
     ratio = test.smoothed("stress_ratio")
     volume = test.smoothed("volumetric_strain")
@@ -155,11 +169,23 @@ def test_row(test):
     turn = min_volume_index(test)
     at_turn = (f"{pct(volume[turn])} | {pct(test.axial[turn])} | {ratio[turn]:.3f}"
                if turn is not None else "not reached | – | –")
-    return (f"| {test.series} | {k_text(test.wear_coefficient)} | {test.name} | "
+    name = f"{test.name} (rate check)" if rate_check else test.name
+    return (f"| {test.series} | {k_text(test.wear_coefficient)} | {name} | "
             f"{test.confining_pressure / 1e3:g} | {len(test.axial)} | {pct(test.axial[-1])} | "
             f"{ratio[peak]:.3f} | {pct(test.axial[peak])} | {at_turn} | "
             f"{pct(test.column('volumetric_strain')[-1])} | "
             f"{test.column('mass_lost_pct')[-1]:.4f} % |")
+
+
+def table_rows(run):
+    """The table rows of every test with data, series by series, each rate check after its
+    main test."""
+    rows = []
+    for series in run.series:
+        for test in series.tests:
+            rows.append(test_row(test))
+            rows += [test_row(check, rate_check=True) for check in series.checks_of(test)]
+    return rows
 
 
 def run_table(run):
@@ -168,31 +194,35 @@ def run_table(run):
              "εv at min volume | εa at min volume | q/p at min volume | final εv | "
              "final mass lost |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    lines += [test_row(t) for t in run.all_tests()]
+    lines += table_rows(run)
     lines.append("")
     lines.append("Peak and minimum volume are taken on the ±4-point moving averages; εv is "
                  "positive in contraction, so the minimum volume is the largest εv. "
-                 "\"not reached\": the volume is still falling within the last 9 rows.")
+                 "\"not reached\": the volume is still falling within the last 9 rows. "
+                 "\"(rate check)\": the test above it sheared again at a lower rate; the "
+                 "findings use the faster test.")
     for series, name, reason in run.skipped:
         lines.append(f"- skipped {series}/{name}: {reason}")
     return lines
 
 
 def finding_lines(finding):
-    """The report's section of one finding."""
-    lines = [f"### ({finding.key}) {finding.claim}", "",
+    """The report's section of one finding; a check without a key (the quasi-static one) has
+    its section's heading, and its claim stands below it."""
+    lines = [f"### ({finding.key}) {finding.claim}" if finding.key else f"*{finding.claim}.*",
+             "",
              f"**Verdict: {finding.verdict}.**", "",
              f"Criterion: {finding.criterion}.", ""]
     lines += [f"- {n}" for n in finding.numbers]
-    if finding.verdict == NOT_REPRODUCED:
+    if finding.verdict in FAILED:
         lines += ["", "Likely reasons, from the same CSVs:" if finding.reasons else
                   "Likely reasons: none that the CSVs show."]
         lines += [f"- {r}" for r in finding.reasons]
     return lines + [""]
 
 
-def report_text(run, figures, findings):
-    """The whole report.md."""
+def report_text(run, figures, findings, check):
+    """The whole report.md: `findings` are the paper's, `check` the quasi-static one."""
     lines = ["# Run report", "",
              f"Experiment: `{run.experiment or 'not named in run.json'}`; run folder "
              f"`{run.folder.resolve().name}`. Every number below is computed from the series.csv files by "
@@ -202,6 +232,8 @@ def report_text(run, figures, findings):
     lines += ["", "## Findings of the paper", ""]
     for finding in findings:
         lines += finding_lines(finding)
+    lines += ["## Quasi-static check", ""]
+    lines += finding_lines(check)
     lines += ["## Figures", ""]
     for name, caption in figures:
         lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
@@ -224,7 +256,8 @@ def write_outputs(run):
     try:
         (staging / "figures").mkdir()
         figures = draw_figures(run, staging / "figures")
-        (staging / "report.md").write_text(report_text(run, figures, evaluate(run)))
+        (staging / "report.md").write_text(report_text(run, figures, evaluate(run),
+                                                       quasi_static(run)))
         publish(staging, run.folder)
         return len(figures)
     finally:

@@ -38,6 +38,10 @@ class ShearTest:
     confining_pressure: float
     csv: Path
     columns: dict = field(default_factory=dict)
+    # The isotropic stage the test starts from (run.json "from"); None in an older run.json.
+    stage: str = None
+    # ε̇ in 1/s (run.json "axial_strain_rate"); None in an older run.json: no rate check then.
+    axial_strain_rate: float = None
 
     def column(self, name):
         """The raw column `name` as an array."""
@@ -56,14 +60,29 @@ class ShearTest:
         """The legend entry of the test: its confining pressure."""
         return f"σ3 = {self.confining_pressure / 1e3:g} kPa"
 
+    def rate_text(self):
+        """The axial strain rate as written in the report and the legends."""
+        return f"{self.axial_strain_rate:g} /s"
+
+    def rate_label(self):
+        """The legend entry where tests at one σ3 differ by their rate: σ3 and ε̇."""
+        return f"{self.label()}, ε̇ = {self.rate_text()}"
+
 
 @dataclass
 class Series:
-    """One wear coefficient of the run: its name, k (m²/N) and the tests that have data."""
+    """One wear coefficient of the run: its name, k (m²/N) and the tests that have data: the
+    main test of each isotropic stage in `tests` (what the figures and findings (a)–(e) use,
+    one per σ3) and the same shear repeated at a lower rate in `rate_checks`."""
 
     name: str
     wear_coefficient: float
     tests: list
+    rate_checks: list = field(default_factory=list)  # (slower test, its main test)
+
+    def checks_of(self, main):
+        """The rate checks of one main test (by identity: tests hold arrays)."""
+        return [check for check, of in self.rate_checks if of is main]
 
 
 @dataclass
@@ -76,8 +95,12 @@ class Run:
     skipped: list  # (series name, test name, reason)
 
     def all_tests(self):
-        """Every test that has data, series by series."""
+        """Every main test that has data, series by series (rate checks are not among them)."""
         return [t for s in self.series for t in s.tests]
+
+    def rate_checks(self):
+        """Every (rate check, main test) pair, series by series."""
+        return [pair for s in self.series for pair in s.rate_checks]
 
 
 def moving_average(values, half_width=HALF_WINDOW):
@@ -133,6 +156,20 @@ def _member(obj, key, kind, where, what):
     return obj[key]
 
 
+def _optional(obj, key, kind, where, what):
+    """A key an older run.json lacks: None when absent, else checked as _member checks."""
+    return _member(obj, key, kind, where, what) if key in obj else None
+
+
+def _rate(entry, where):
+    """The test's axial strain rate (1/s), a positive finite number, or None when absent."""
+    what = "ε̇ in 1/s, a positive number"
+    rate = _optional(entry, "axial_strain_rate", (int, float), where, what)
+    _expect(rate is None or (math.isfinite(rate) and rate > 0), where,
+            f"key 'axial_strain_rate' ({what}), got {rate}")
+    return None if rate is None else float(rate)
+
+
 def read_series_csv(path):
     """The REQUIRED_COLUMNS of one series.csv as arrays; None when it has no data rows yet.
     Raises InputError naming the file, line and column of the first defect."""
@@ -174,6 +211,8 @@ def _read_test(folder, series, k, entry, where, skipped):
     name = _member(entry, "name", str, where, "the test name, a string")
     pressure = _member(entry, "confining_pressure", (int, float), where, "σ3 in Pa, a number")
     relative = _member(entry, "csv", str, where, "the series.csv path relative to the run")
+    stage = _optional(entry, "from", str, where, "the isotropic stage it starts from, a string")
+    rate = _rate(entry, where)
     path = folder / relative
     if not path.is_file():
         skipped.append((series, name, f"{relative} is missing"))
@@ -182,12 +221,37 @@ def _read_test(folder, series, k, entry, where, skipped):
     if columns is None:
         skipped.append((series, name, f"{relative} has no data rows"))
         return None
-    return ShearTest(series, float(k), name, float(pressure), path, columns)
+    return ShearTest(series, float(k), name, float(pressure), path, columns, stage=stage,
+                     axial_strain_rate=rate)
+
+
+def _stage_key(test):
+    """What makes tests repeats of one shear: the stage they start from, or, in an older
+    run.json without "from", σ3 (each σ3 had its own stage)."""
+    return ("from", test.stage) if test.stage is not None else ("σ3", test.confining_pressure)
+
+
+def split_rate_checks(tests):
+    """(main tests, [(rate check, main test)]): of the tests with a rate that start from one
+    stage, the fastest (the first of equals) is the main test and each slower one a check of
+    it, so the figures and findings keep one curve per σ3. Tests without a rate (an older
+    run.json) are all main tests."""
+    groups = {}
+    for test in tests:
+        if test.axial_strain_rate is not None:
+            groups.setdefault(_stage_key(test), []).append(test)
+    checks = []
+    for group in groups.values():
+        main = max(group, key=lambda t: t.axial_strain_rate)
+        checks += [(t, main) for t in group if t.axial_strain_rate < main.axial_strain_rate]
+    slower = {id(t) for t, _ in checks}  # by identity: tests hold arrays, == is ambiguous
+    return [t for t in tests if id(t) not in slower], checks
 
 
 def load_run(folder):
     """Reads RUN_DIR/run.json and the CSVs it names; tests without data are listed as
-    skipped. Raises InputError on a missing or malformed run.json or CSV."""
+    skipped, a shear repeated at a lower rate is a rate check of its series. Raises
+    InputError on a missing or malformed run.json or CSV."""
     folder = Path(folder)
     manifest = folder / "run.json"
     try:
@@ -210,5 +274,5 @@ def load_run(folder):
         tests = [_read_test(folder, name, k, t, f"{where}.tests[{j}]", skipped)
                  for j, t in enumerate(test_list)]
         tests = sorted((t for t in tests if t is not None), key=lambda t: t.confining_pressure)
-        series.append(Series(name, float(k), tests))
+        series.append(Series(name, float(k), *split_rate_checks(tests)))
     return Run(folder, str(experiment), series, skipped)

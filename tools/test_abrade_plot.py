@@ -3,7 +3,8 @@
 
 Each synthetic test has q/p = A (1 − exp(−εa/ε0)) and εv = v (εa/εm)(2 − εa/εm): the volume
 is smallest at εa = εm, where q/p = A (1 − exp(−εm/ε0)); the net dilation at the end falls as
-εm grows; the mass lost grows linearly to a chosen final value.
+εm grows; the mass lost grows linearly to a chosen final value. A rate check is the same
+curve scaled (with the same noise, from the same seed) or cut short.
 
 Run: /usr/bin/python3 test_abrade_plot.py [unittest options]
      /usr/bin/python3 test_abrade_plot.py --write-run DIR   (the paper-like run, for the CLI test)
@@ -18,6 +19,7 @@ import sys
 import tempfile
 import unittest
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 
@@ -25,7 +27,7 @@ TOOLS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TOOLS))
 
 import abrade_plot  # noqa: E402
-from abrade_findings import evaluate  # noqa: E402
+from abrade_findings import evaluate, quasi_static  # noqa: E402
 from abrade_rundata import load_run, moving_average  # noqa: E402
 
 HEADER = ("axial_strain,volumetric_strain,sigma1,sigma3,q,p,stress_ratio,sin_phi_mob,"
@@ -33,13 +35,16 @@ HEADER = ("axial_strain,volumetric_strain,sigma1,sigma3,q,p,stress_ratio,sin_phi
 PRESSURES = (30e3, 60e3, 120e3)
 END = 0.10
 STEP = 0.0005
+# The strain rates of examples/paper.toml (1/s): 30 kPa is sheared slower to keep I below 1e-3.
+PAPER_RATES = {30e3: 0.08, 60e3: 0.1, 120e3: 0.1}
 
 
 def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, mass=0.0,
-                noise=0.0, seed=1, inertial=1e-4, coordination=5.0):
-    """The rows of one synthetic series.csv, with uniform multiplicative noise ±noise."""
+                noise=0.0, seed=1, inertial=1e-4, coordination=5.0, end=END):
+    """The rows of one synthetic series.csv up to εa = end, with uniform multiplicative noise
+    ±noise (the rows a seed gives up to a shorter end are the first rows of a longer test)."""
     rng = np.random.default_rng(seed)
-    axial = STEP * np.arange(int(round(END / STEP)) + 1)
+    axial = STEP * np.arange(int(round(end / STEP)) + 1)
     ratio = amplitude * (1 - np.exp(-axial / e0)) * (1 + rng.uniform(-noise, noise, axial.size))
     volume = contraction * (axial / em) * (2 - axial / em) * (
         1 + rng.uniform(-noise, noise, axial.size))
@@ -53,15 +58,17 @@ def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, ma
 
 
 def write_run(folder, series):
-    """Writes run.json and the CSVs of {series name: (k, {test name: (σ3, rows or None)})}."""
+    """Writes run.json and the CSVs of {series name: (k, {test name: (σ3, rows or None[, keys])})},
+    keys: more of the test's run.json keys ("from", "axial_strain_rate"; an older run.json has
+    neither)."""
     folder.mkdir(parents=True, exist_ok=True)
     manifest = {"experiment": "synthetic.toml", "series": []}
     for name, (k, tests) in series.items():
         entry = {"name": name, "wear_coefficient": k, "tests": []}
-        for test, (pressure, rows) in tests.items():
+        for test, (pressure, rows, *keys) in tests.items():
             relative = f"{name}/{test}/series.csv"
             entry["tests"].append(
-                {"name": test, "confining_pressure": pressure, "csv": relative})
+                {"name": test, "confining_pressure": pressure, "csv": relative, **dict(*keys)})
             if rows is not None:
                 path = folder / relative
                 path.parent.mkdir(parents=True, exist_ok=True)
@@ -71,20 +78,49 @@ def write_run(folder, series):
     (folder / "run.json").write_text(json.dumps(manifest, indent=1))
 
 
+def shear_keys(pressure, rate=None):
+    """The run.json keys of a test sheared from its σ3's stage, at the paper's rate unless
+    `rate` is given."""
+    return {"from": f"iso{pressure / 1e3:g}", "axial_strain_rate": rate or PAPER_RATES[pressure]}
+
+
 def paper_like(k0_amplitudes=(1.5, 1.5, 1.5)):
     """The paper's matrix as synthetic data: k = 0 identical up to 3 % noise; with wear the
     early curve flattens (ε0 grows) and the volume turns later (εm grows) with σ3 and k, with
-    εm/ε0 = 3.5 everywhere (the same q/p at minimum volume); k = 1e-7 loses 10× the mass."""
-    series = {"k0": (0.0, {f"p{p / 1e3:g}": (p, series_rows(p, amplitude=a, noise=0.03, seed=i))
+    εm/ε0 = 3.5 everywhere (the same q/p at minimum volume); k = 1e-7 loses 10× the mass. The
+    k = 0 test at 60 kPa is repeated at half the rate to εa = 5 % (other noise, same curve)."""
+    series = {"k0": (0.0, {f"p{p / 1e3:g}": (p, series_rows(p, amplitude=a, noise=0.03, seed=i),
+                                             shear_keys(p))
                            for i, (p, a) in enumerate(zip(PRESSURES, k0_amplitudes))})}
+    series["k0"][1]["p60-half-rate"] = (60e3, series_rows(60e3, noise=0.03, seed=5, end=0.05,
+                                                          inertial=5e-5),
+                                        shear_keys(60e3, rate=0.05))
     for k, first_em, mass in ((1e-8, 0.036, 0.02), (1e-7, 0.046, 0.2)):
         tests = {}
         for i, p in enumerate(PRESSURES):
             em = first_em + 0.004 * i
             tests[f"p{p / 1e3:g}"] = (p, series_rows(p, e0=em / 3.5, em=em, mass=mass * (1 + i / 4),
-                                                     noise=0.03, seed=10 + i))
+                                                     noise=0.03, seed=10 + i), shear_keys(p))
         series[f"k{k:g}"] = (k, tests)
     return series
+
+
+def rate_check_run(folder, amplitude=1.515, end=END, inertial=8e-4,
+                   keys=("from", "axial_strain_rate")):
+    """A k = 0 series at 30 and 60 kPa at 0.1 /s, and 60 kPa again from the same stage at
+    0.05 /s up to εa = end, its q/p amplitude/1.5 times the main test's at every row (the same
+    seed: the same noise). keys: which of the new run.json keys are written."""
+    def given(stage, rate):
+        return {key: value for key, value in (("from", stage), ("axial_strain_rate", rate))
+                if key in keys}
+    write_run(folder, {"k0": (0.0, {
+        "p30": (30e3, series_rows(30e3, noise=0.01, seed=1, inertial=inertial),
+                given("iso30", 0.1)),
+        "p60": (60e3, series_rows(60e3, noise=0.01, seed=2, inertial=inertial),
+                given("iso60", 0.1)),
+        "p60-half-rate": (60e3, series_rows(60e3, amplitude=amplitude, noise=0.01, seed=2,
+                                            inertial=inertial / 2, end=end),
+                          given("iso60", 0.05))})})
 
 
 def run_tool(folder):
@@ -98,13 +134,34 @@ def run_tool(folder):
 def report_only(folder):
     """The report.md text of a run, without drawing its figures (faster)."""
     run = load_run(folder)
-    return abrade_plot.report_text(run, [], evaluate(run))
+    return abrade_plot.report_text(run, [], evaluate(run), quasi_static(run))
+
+
+def verdict_of(section):
+    """The verdict of the first section in `section`."""
+    return section.split("**Verdict: ")[1].split(".**")[0]
 
 
 def verdict(report, key):
     """The verdict line of finding `key` in report.md."""
-    section = report.split(f"### ({key})")[1]
-    return section.split("**Verdict: ")[1].split(".**")[0]
+    return verdict_of(report.split(f"### ({key})")[1])
+
+
+def quasi_static_section(report):
+    """The report's quasi-static check, up to the figures."""
+    return report.split("## Quasi-static check")[1].split("## Figures")[0]
+
+
+def drawn_lines(series, folder):
+    """{label: (q/p line, εv line)} of the series figure, drawn but not saved."""
+    figures = []
+    with mock.patch.object(abrade_plot, "save", lambda fig, where, name: figures.append(fig)):
+        abrade_plot.series_figure(series, folder)
+    top, bottom = figures[0].axes
+    lines = {line.get_label(): (line, other)
+             for line, other in zip(top.get_lines(), bottom.get_lines())}
+    abrade_plot.plt.close(figures[0])
+    return lines
 
 
 class MovingAverage(unittest.TestCase):
@@ -162,6 +219,29 @@ class PaperLikeRun(unittest.TestCase):
         self.assertAlmostEqual(strains[0], 3.5, delta=0.3)
         self.assertAlmostEqual(strains[-1], 5.4, delta=0.3)
 
+    def test_rate_check_quasi_static_and_in_the_table_not_in_the_findings(self):
+        section = quasi_static_section(self.report)
+        self.assertEqual(verdict_of(section), "quasi-static")
+        self.assertIn("k0 σ3 = 60 kPa from iso60: p60 at 0.1 /s and p60-half-rate at 0.05 /s, "
+                      "over εa 2.00 %–5.00 %", section)
+        self.assertIn("| k0 | 0 | p60-half-rate (rate check) | 60 | 101 | 5.00 % |", self.report)
+        # One curve per σ3 in the findings: (e) lists 3 tests a series, as without the check.
+        self.assertEqual(self.report.split("### (e)")[1].count("k0: 30 kPa"), 1)
+        self.assertNotIn("p60-half-rate", self.report.split("## Findings")[1].split(
+            "## Quasi-static")[0])
+
+    def test_rate_check_dashed_in_its_main_tests_colour(self):
+        k0 = next(s for s in load_run(self.folder).series if s.name == "k0")
+        lines = drawn_lines(k0, self.folder)
+        # Each rate check follows its main test, which shows its rate too.
+        self.assertEqual(list(lines), ["σ3 = 30 kPa", "σ3 = 60 kPa, ε̇ = 0.1 /s",
+                                       "σ3 = 60 kPa, ε̇ = 0.05 /s", "σ3 = 120 kPa"])
+        for check, main in zip(lines["σ3 = 60 kPa, ε̇ = 0.05 /s"],
+                               lines["σ3 = 60 kPa, ε̇ = 0.1 /s"]):
+            self.assertEqual((check.get_linestyle(), main.get_linestyle()), ("--", "-"))
+            self.assertEqual(check.get_color(), main.get_color())
+        self.assertIn("dashed: the same shear at a lower rate", self.report)
+
     def test_nothing_left_but_the_outputs_and_rerun_replaces_them(self):
         code, output = run_tool(self.folder)
         self.assertEqual(code, 0, output)
@@ -169,7 +249,9 @@ class PaperLikeRun(unittest.TestCase):
                          ["figures", "k0", "k1e-07", "k1e-08", "report.md", "run.json"])
 
 
-class FindingsNotReproduced(unittest.TestCase):
+class InRunFolder(unittest.TestCase):
+    """A test that writes a run of its own in a temporary folder, self.folder."""
+
     def setUp(self):
         self.temp = tempfile.TemporaryDirectory()
         self.folder = Path(self.temp.name) / "run"
@@ -177,6 +259,8 @@ class FindingsNotReproduced(unittest.TestCase):
     def tearDown(self):
         self.temp.cleanup()
 
+
+class FindingsNotReproduced(InRunFolder):
     def test_k0_curves_twenty_percent_apart(self):
         write_run(self.folder, paper_like(k0_amplitudes=(1.35, 1.5, 1.65)))
         report = report_only(self.folder)
@@ -208,8 +292,9 @@ class FindingsNotReproduced(unittest.TestCase):
     def test_mass_ratio_off_gives_the_ratio_of_frictional_works(self):
         series = paper_like()
         k, tests = series["k1e-07"]
-        series["k1e-07"] = (k, {n: (p, [row[:11] + (row[11] / 2,) + row[12:] for row in rows])
-                                for n, (p, rows) in tests.items()})
+        series["k1e-07"] = (k, {n: (p, [row[:11] + (row[11] / 2,) + row[12:] for row in rows],
+                                    *keys)
+                                for n, (p, rows, *keys) in tests.items()})
         write_run(self.folder, series)
         report = report_only(self.folder)
         self.assertEqual(verdict(report, "d"), "not reproduced")
@@ -220,7 +305,8 @@ class FindingsNotReproduced(unittest.TestCase):
         series = paper_like()
         k, tests = series["k1e-08"]
         names = list(tests)
-        reversed_tests = {n: (tests[n][0], tests[m][1]) for n, m in zip(names, reversed(names))}
+        reversed_tests = {n: (tests[n][0], tests[m][1], *tests[n][2:])
+                          for n, m in zip(names, reversed(names))}
         series["k1e-08"] = (k, reversed_tests)
         write_run(self.folder, series)
         report = report_only(self.folder)
@@ -246,16 +332,101 @@ class FindingsNotReproduced(unittest.TestCase):
                          "not evaluated (missing data: fewer than two k > 0 series with data)")
 
 
-class BadInput(unittest.TestCase):
+class RateCheck(InRunFolder):
+    def check_section(self, **options):
+        """The quasi-static section of the report of rate_check_run(**options)."""
+        rate_check_run(self.folder, **options)
+        return quasi_static_section(report_only(self.folder))
+
+    def test_agrees_within_one_percent(self):
+        section = self.check_section(amplitude=1.515)
+        self.assertEqual(verdict_of(section), "quasi-static")
+        # The same noise, 1.01 times the q/p: exactly 1 % at every εa. Uniform ±1 % noise
+        # scatters by about 0.5 % (rms) about the moving average: about twice that.
+        self.assertRegex(section, r"k0 σ3 = 60 kPa from iso60: p60 at 0\.1 /s and "
+                                  r"p60-half-rate at 0\.05 /s, over εa 2\.00 %–10\.00 %: "
+                                  r"largest q/p difference 1\.0% of p60's \(at εa = \d\.\d\d %\), "
+                                  r"[1-3]\.\d times the noise \(0\.[4-6]% rms")
+        self.assertIn("largest inertial number 0.0008 (p60) and 0.0004 (p60-half-rate)", section)
+        self.assertNotIn("Likely reasons", section)
+        run = load_run(self.folder)
+        self.assertEqual([t.name for t in run.all_tests()], ["p30", "p60"])
+        self.assertEqual([(c.name, m.name) for c, m in run.rate_checks()],
+                         [("p60-half-rate", "p60")])
+        self.assertEqual((run.rate_checks()[0][0].stage, run.rate_checks()[0][0].axial_strain_rate),
+                         ("iso60", 0.05))
+
+    def test_ten_percent_apart(self):
+        section = self.check_section(amplitude=1.65)
+        self.assertEqual(verdict_of(section), "not quasi-static")
+        self.assertIn("largest q/p difference 10.0% of p60's", section)
+        reasons = section.split("Likely reasons")[1]
+        self.assertRegex(reasons, r"not row-to-row noise: k0/p60-half-rate's largest q/p "
+                                  r"difference of 10\.0% is \d+\.\d times the 0\.[4-6]% \(rms\)")
+        self.assertIn("a real dependence on the rate", reasons)
+        self.assertNotIn("too fast", reasons)
+
+    def test_main_test_too_fast(self):
+        section = self.check_section(amplitude=1.5, inertial=1.5e-3)
+        self.assertEqual(verdict_of(section), "not quasi-static")
+        self.assertIn("largest q/p difference 0.0%", section)
+        reasons = section.split("Likely reasons")[1]
+        # I ∝ ε̇: 0.1 /s × 1e-3 / 1.5e-3 = 0.067 /s keeps it at the limit.
+        self.assertIn("shear too fast: k0/p60 at 0.1 /s reaches an inertial number of 0.0015, "
+                      "above 0.001", reasons)
+        self.assertIn("at 0.067 /s or less", reasons)
+        self.assertNotIn("p60-half-rate at 0.05 /s reaches", reasons)
+
+    def test_rate_check_shorter_than_the_main_test(self):
+        section = self.check_section(amplitude=1.515, end=0.05)
+        self.assertEqual(verdict_of(section), "quasi-static")
+        # Near its end the shorter test's moving average is cut (5 rows, not 9): not 1 % there.
+        self.assertRegex(section, r"over εa 2\.00 %–5\.00 %: largest q/p difference 1\.\d%")
+        report = report_only(self.folder)
+        self.assertIn("| p60-half-rate (rate check) | 60 | 101 | 5.00 % |", report)
+        self.assertIn("| p60 | 60 | 201 | 10.00 % |", report)
+
+    def test_rate_check_stopping_before_the_comparison_starts(self):
+        section = self.check_section(end=0.015)
+        self.assertEqual(verdict_of(section), "not evaluated (missing data: q/p beyond "
+                                              "εa = 2.00 % in k0/p60-half-rate)")
+        self.assertIn("not compared, p60-half-rate stops at εa = 1.50 %, not beyond 2.00 %",
+                      section)
+
+    def test_older_run_json_without_the_new_keys(self):
+        section = self.check_section(keys=())
+        self.assertEqual(verdict_of(section),
+                         "not evaluated (missing data: no test repeated at a lower rate)")
+        run = load_run(self.folder)
+        # Without rates nothing is a rate check: every test is a main test, as before.
+        self.assertEqual([t.name for t in run.all_tests()], ["p30", "p60", "p60-half-rate"])
+        self.assertEqual(run.rate_checks(), [])
+        self.assertEqual({(t.stage, t.axial_strain_rate) for t in run.all_tests()}, {(None, None)})
+
+    def test_rates_without_from_group_by_pressure(self):
+        rate_check_run(self.folder, keys=("axial_strain_rate",))
+        run = load_run(self.folder)
+        self.assertEqual([(c.name, m.name) for c, m in run.rate_checks()],
+                         [("p60-half-rate", "p60")])
+        self.assertIn("k0 σ3 = 60 kPa: p60 at 0.1 /s", quasi_static_section(report_only(
+            self.folder)))
+
+    def test_different_stages_are_not_rate_checks(self):
+        rate_check_run(self.folder)
+        manifest = json.loads((self.folder / "run.json").read_text())
+        manifest["series"][0]["tests"][2]["from"] = "iso60-dense"
+        (self.folder / "run.json").write_text(json.dumps(manifest))
+        run = load_run(self.folder)
+        self.assertEqual(run.rate_checks(), [])
+        self.assertEqual(len(run.all_tests()), 3)
+
+
+class BadInput(InRunFolder):
     def setUp(self):
-        self.temp = tempfile.TemporaryDirectory()
-        self.folder = Path(self.temp.name) / "run"
+        super().setUp()
         write_run(self.folder, {"k0": (0.0, {"p30": (30e3, series_rows(30e3)),
                                              "p60": (60e3, series_rows(60e3))})})
         self.csv = self.folder / "k0/p60/series.csv"
-
-    def tearDown(self):
-        self.temp.cleanup()
 
     def assert_refused(self, expected):
         """Exit 2, one message matching `expected`, and nothing written in the run folder."""
@@ -299,6 +470,24 @@ class BadInput(unittest.TestCase):
         (self.folder / "run.json").write_text(json.dumps(manifest))
         self.assert_refused(r"run\.json: series\[0\]\.tests\[1\]: expected key "
                             r"'confining_pressure'")
+
+    def write_key(self, key, value):
+        """Sets `key` of the second test in run.json."""
+        manifest = json.loads((self.folder / "run.json").read_text())
+        manifest["series"][0]["tests"][1][key] = value
+        (self.folder / "run.json").write_text(json.dumps(manifest))
+
+    def test_from_not_a_string(self):
+        self.write_key("from", 60)
+        self.assert_refused(r"run\.json: series\[0\]\.tests\[1\]: expected key 'from' \(the "
+                            r"isotropic stage it starts from, a string\)")
+
+    def test_rate_not_a_positive_number(self):
+        for value in ("fast", True, 0, -0.1):
+            with self.subTest(value=value):
+                self.write_key("axial_strain_rate", value)
+                self.assert_refused(r"run\.json: series\[0\]\.tests\[1\]: expected key "
+                                    r"'axial_strain_rate' \(ε̇ in 1/s, a positive number\)")
 
     def test_exit_code_of_the_script(self):
         (self.folder / "run.json").write_text("[]")
