@@ -136,8 +136,9 @@ struct CellConfig {
     MaterialId membraneMaterial = 0;
     /// Fraction of its force error a servo corrects per step, in (0, 1) (docs/triaxial-cell.md).
     Real servoRelaxation = 0.2;
-    /// Largest speed of a membrane vertex, m/s.
-    Real membraneMaxSpeed = 0.02;
+    /// Largest inward speed of a membrane vertex (wrapping into the sample's surface), m/s;
+    /// outward the servo is not capped.
+    Real membraneWrapSpeed = 0.02;
     /// Largest speed of a servo-controlled platen, m/s.
     Real platenMaxSpeed = 0.02;
     /// Verlet skin (m) of the isotropic stages and the shear tests, > 0; std::nullopt:

@@ -155,7 +155,7 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
     cell.platenMaterial = particleMaterial;
     const std::optional<TomlReader> section = root.optionalTable(
         "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material",
-                 "servo_relaxation", "membrane_max_speed", "platen_max_speed", "skin"});
+                 "servo_relaxation", "membrane_wrap_speed", "platen_max_speed", "skin"});
     if (!section || !section->has("membrane_material"))
         cell.membraneMaterial = addFrictionlessMembrane(materials, particleMaterial);
     if (!section) return cell;
@@ -167,8 +167,8 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
         cell.membraneMaterial = materialByName(*section, "membrane_material", materials);
     cell.servoRelaxation =
         section->optionalReal("servo_relaxation", kOpenFraction).value_or(cell.servoRelaxation);
-    cell.membraneMaxSpeed = section->optionalReal("membrane_max_speed", Interval::positive())
-                                .value_or(cell.membraneMaxSpeed);
+    cell.membraneWrapSpeed = section->optionalReal("membrane_wrap_speed", Interval::positive())
+                                 .value_or(cell.membraneWrapSpeed);
     cell.platenMaxSpeed = section->optionalReal("platen_max_speed", Interval::positive())
                               .value_or(cell.platenMaxSpeed);
     cell.skin = section->optionalReal("skin", Interval::positive());

@@ -46,6 +46,34 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     }
 }
 
+void MembraneServo::updateFollowSpeeds(const Simulation& sim) {
+    const auto x = sim.meshVertices(m_cell.membrane);
+    const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
+    const BodyStore& bodies = sim.bodies();
+    m_followSpeed.assign(x.size(), 0);
+    const MeshContactList& contacts = sim.meshContacts();
+    for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
+        if (contacts.mesh(g) != m_cell.membrane) continue;
+        const BodyId b = sim.sphereBody(contacts.sphere(g));
+        for (const MeshWallContact& c : contacts.contacts(g)) {
+            const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
+            const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
+                               c.barycentric[2] * x[t[2]];
+            const Vec3 surface =
+                bodies.velocity[b] + bodies.angularVelocity[b].cross(point - bodies.position[b]);
+            const Real k = normalStiffness(c.output);
+            for (int corner = 0; corner < 3; ++corner) {
+                const std::size_t v = std::size_t(t[corner]);
+                const Vec3 normal = m_areaVectors[v].normalized();
+                m_followSpeed[v] +=
+                    c.barycentric[corner] * c.barycentric[corner] * k * surface.dot(normal);
+            }
+        }
+    }
+    for (std::size_t v = 0; v < x.size(); ++v)
+        if (m_stiffness[v] > 0) m_followSpeed[v] /= m_stiffness[v];
+}
+
 std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
     const std::size_t around = std::size_t(m_cell.around);
     return {around, std::size_t(m_cell.rows) * around};
@@ -53,6 +81,7 @@ std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
 
 const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
     updateGeometry(sim);
+    updateFollowSpeeds(sim);
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
@@ -63,10 +92,17 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
         const Vec3 n = a / area;
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
         const Real excess = forces[v].dot(n) - pressure * area;
-        const Real cap = m_settings.membraneMaxSpeed;
+        // With the particles, plus the correction of the force error; inward no faster than
+        // the wrapping speed, outward as fast as the servo asks, so the membrane gives way to
+        // a bulging sample at any strain rate. The correction needs no outward cap: with
+        // k_n = 1.5 F_n/δ it moves a contact point by at most relaxation/1.5 of its overlap
+        // per step (docs/triaxial-cell.md).
+        const Real wrap = m_settings.membraneWrapSpeed;
         const Real speed = m_stiffness[v] > 0
-                               ? clamp(m_settings.relaxation * excess / (m_stiffness[v] * dt), cap)
-                               : -cap;
+                               ? std::max(m_followSpeed[v] + m_settings.relaxation * excess /
+                                                                 (m_stiffness[v] * dt),
+                                          -wrap)
+                               : -wrap;
         m_velocities[v] = speed * n;
     }
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring

@@ -53,11 +53,12 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                           result.unbalancedRatio < stage.restRatio;
         if (done || Clock::now() - lastReport > std::chrono::seconds(5)) {
             lastReport = Clock::now();
-            progress(fmt::format("[{}] t = {:.4f} s, membrane {:.4g} Pa (vertices {:.3g} to "
-                                 "{:.3g}), platens {:.4g} / {:.4g} Pa, unbalanced {:.3g}",
-                                 stage.name, result.time, result.membrane.mean,
-                                 result.membrane.least, result.membrane.largest,
-                                 result.bottomStress, result.topStress, result.unbalancedRatio));
+            progress(fmt::format("[{}] t = {:.4f} s (dt {:.3g} s), membrane {:.4g} Pa (vertices "
+                                 "{:.3g} to {:.3g}), platens {:.4g} / {:.4g} Pa, unbalanced {:.3g}",
+                                 stage.name, result.time, sim.currentTimeStep(),
+                                 result.membrane.mean, result.membrane.least,
+                                 result.membrane.largest, result.bottomStress, result.topStress,
+                                 result.unbalancedRatio));
         }
         if (done) break;
         if (result.time > stage.maxTime)

@@ -158,9 +158,9 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
             const Real left = done > 0 ? wall * (test.finalAxialStrain - strain) / done : 0;
             outputs.progress(fmt::format(
                 "[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, I {:.2g}, "
-                "mass lost {:.4f}%, {:.0f} steps/s, about {} left",
+                "mass lost {:.4f}%, dt {:.3g} s, {:.0f} steps/s, about {} left",
                 test.name, part, 100 * m.axialStrain, m.stressRatio, 100 * m.volumetricStrain,
-                m.inertialNumber, m.massLostPercent, stepsPerSecond,
+                m.inertialNumber, m.massLostPercent, sim.currentTimeStep(), stepsPerSecond,
                 left < 120 ? fmt::format("{:.0f} s", left) : fmt::format("{:.0f} min", left / 60)));
         }
     };

@@ -16,23 +16,29 @@
 namespace abrade {
 namespace {
 
-TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
-    const std::filesystem::path folder = std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "shear";
-    const TriaxialExperimentConfig config = test::smallSample(folder);
-    PreparedSample sample = prepareSample(config, [](const std::string&) {});
-    Simulation& sim = *sample.sim;
-    const ServoSettings servo = test::smallSampleServo();
-    const IsotropicStageConfig stage = test::smallSampleStage();
-    ClumpWear noWear(sim, WearSettings{});
-    compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
-
-    const ShearTestConfig test = test::shortShear(0.5, 0.02);
+// The rows of `test` run on the compressed small sample.
+std::vector<ShearMeasurement> shearRows(PreparedSample& sample, const ShearTestConfig& test,
+                                        ClumpWear& wear) {
     std::vector<ShearMeasurement> rows;
     ShearTestOutputs outputs;
     outputs.measure = [&](const ShearMeasurement& m) { rows.push_back(m); };
     outputs.progress = [](const std::string&) {};
     ShearTestState state;
-    runShearTest(sim, sample.cell, test, stage.pressure, servo, noWear, state, outputs);
+    runShearTest(*sample.sim, sample.cell, test, test::smallSampleStage().pressure,
+                 test::smallSampleServo(), wear, state, outputs);
+    return rows;
+}
+
+TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
+    PreparedSample sample = test::preparedSmallSample("shear");
+    Simulation& sim = *sample.sim;
+    ClumpWear noWear(sim, WearSettings{});
+    test::compressSmallSample(sample, noWear);
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
+
+    const ShearTestConfig test = test::shortShear(0.5, 0.02);
+    const std::vector<ShearMeasurement> rows = shearRows(sample, test, noWear);
 
     ASSERT_GE(rows.size(), 20u);
     EXPECT_EQ(rows.front().axialStrain, 0.0);
@@ -68,18 +74,45 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     EXPECT_GT(meanQ / strainControlled, 0);
 }
 
+// The membrane gives way as fast as the particles push it out. At the paper's rate the top
+// platen moves at 45 mm/s, more than twice the speed at which the membrane may wrap inward
+// (0.02 m/s); capped at that speed outward too, the membrane lagged the bulging sample and
+// read up to three times p. Here the platen moves at twice the small sample's wrapping cap;
+// measured, the membrane's stress over the rows: mean +2.5% of p and largest +3.3%; without
+// the servo following the particles +3.3% and +5.5%; with the two-way cap +24% and +38%.
+TEST(ShearTest, TheMembraneHoldsThePressureWhenThePlatenOutrunsItsWrappingSpeed) {
+    PreparedSample sample = test::preparedSmallSample("shear-fast-platen");
+    Simulation& sim = *sample.sim;
+    ClumpWear noWear(sim, WearSettings{});
+    test::compressSmallSample(sample, noWear);
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
+
+    ShearTestConfig test = test::shortShear(0, 0.02);
+    test.axialStrainRate = 2 * servo.membraneWrapSpeed / sample.report.height;
+    const std::vector<ShearMeasurement> rows = shearRows(sample, test, noWear);
+
+    ASSERT_GE(rows.size(), 20u);
+    Real largest = 0, mean = 0;
+    for (const ShearMeasurement& m : rows) {
+        largest = std::max(largest, m.membraneStress);
+        mean += m.membraneStress / Real(rows.size());
+    }
+    EXPECT_LT(mean, 1.03 * stage.pressure);
+    EXPECT_LT(largest, 1.05 * stage.pressure);
+}
+
 TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
     const std::filesystem::path folder =
         std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "shear-resume";
-    const TriaxialExperimentConfig config = test::smallSample(folder);
-    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    PreparedSample sample = test::preparedSmallSample("shear-resume");
     Simulation& sim = *sample.sim;
-    const ServoSettings servo = test::smallSampleServo();
-    const IsotropicStageConfig stage = test::smallSampleStage();
     WearSettings settings;
     settings.coefficient = 1e-5;
     ClumpWear wear(sim, settings);
-    compressIsotropically(sim, sample.cell, stage, servo, wear, [](const std::string&) {});
+    test::compressSmallSample(sample, wear);
+    const ServoSettings servo = test::smallSampleServo();
+    const IsotropicStageConfig stage = test::smallSampleStage();
 
     const ShearTestConfig test = test::shortShear(0.3, 0.01);
     // Through, saving a checkpoint once, in the strain-controlled part.

@@ -5,6 +5,8 @@
 #include "abrade/config/TriaxialExperiment.hpp"
 #include "abrade/io/ClumpTemplateFile.hpp"
 #include "abrade/lab/CellServo.hpp"
+#include "abrade/lab/IsotropicCompression.hpp"
+#include "abrade/lab/SamplePreparation.hpp"
 
 #include <filesystem>
 
@@ -54,6 +56,19 @@ inline IsotropicStageConfig smallSampleStage() {
     stage.name = "iso";
     stage.pressure = 5e3;
     return stage;
+}
+
+/// The small sample prepared in ABRADE_TEST_OUTPUT_DIR/`name` (its template written there).
+inline PreparedSample preparedSmallSample(const std::string& name) {
+    return prepareSample(smallSample(std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / name),
+                         [](const std::string&) {});
+}
+
+/// `sample` compressed to smallSampleStage() by the small sample's servo, wearing with `wear`:
+/// the state the shear tests start from.
+inline void compressSmallSample(PreparedSample& sample, ClumpWear& wear) {
+    compressIsotropically(*sample.sim, sample.cell, smallSampleStage(), smallSampleServo(), wear,
+                          [](const std::string&) {});
 }
 
 /// A short shear test: stress-controlled to q/p' = `ratio` at 50 kPa/s (none when 0), then at

@@ -22,15 +22,12 @@ struct WornShear {
 
 // The small sample compressed to 5 kPa without wear, then sheared to 3% with `settings`.
 WornShear shearWithWear(const WearSettings& settings) {
-    const std::filesystem::path folder =
-        std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "wear-in-shear";
-    const TriaxialExperimentConfig config = test::smallSample(folder);
-    PreparedSample sample = prepareSample(config, [](const std::string&) {});
+    PreparedSample sample = test::preparedSmallSample("wear-in-shear");
     Simulation& sim = *sample.sim;
+    ClumpWear noWear(sim, WearSettings{});
+    test::compressSmallSample(sample, noWear);
     const ServoSettings servo = test::smallSampleServo();
     const IsotropicStageConfig stage = test::smallSampleStage();
-    ClumpWear noWear(sim, WearSettings{});
-    compressIsotropically(sim, sample.cell, stage, servo, noWear, [](const std::string&) {});
 
     const ShearTestConfig test = test::shortShear(0, 0.03);
     WornShear result;
