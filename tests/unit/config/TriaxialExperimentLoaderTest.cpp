@@ -168,7 +168,8 @@ coefficients = [0, 1e-7]
 }
 
 // The shipped experiment files load, and the paper's is the matrix of issue 6: three
-// pressures, a test from each, three wear coefficients, 600 clumps of the default template.
+// pressures, a test from each, three wear coefficients, 600 clumps of the default template,
+// and the quasi-static check of issue 4.
 TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     const std::filesystem::path examples = std::filesystem::path(ABRADE_SOURCE_DIR) / "examples";
     const TriaxialExperimentConfig paper = loadTriaxialExperiment(examples / "paper.toml");
@@ -176,11 +177,18 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(paper.stages[0].pressure, 30e3);
     EXPECT_EQ(paper.stages[1].pressure, 60e3);
     EXPECT_EQ(paper.stages[2].pressure, 120e3);
-    ASSERT_EQ(paper.tests.size(), 3u);
-    for (std::size_t t = 0; t < paper.tests.size(); ++t) {
+    ASSERT_EQ(paper.tests.size(), 4u);
+    for (std::size_t t = 0; t < 3; ++t) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
+        EXPECT_TRUE(paper.tests[t].wearCoefficients.empty());
     }
+    // The rate check: the 30 kPa test at half its rates, without wear only.
+    const ShearTestConfig& slower = paper.tests[3];
+    EXPECT_EQ(slower.fromStage, 0u);
+    EXPECT_EQ(slower.axialStrainRate, paper.tests[0].axialStrainRate / 2);
+    EXPECT_EQ(slower.deviatorRate, paper.tests[0].deviatorRate / 2);
+    EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
     EXPECT_EQ(paper.wear.coefficients, (std::vector<Real>{0.0, 1e-8, 1e-7}));
     EXPECT_EQ(paper.particles.count.value(), 600);
     EXPECT_EQ(paper.particles.templateFile, examples / "ballast.clump.txt");
