@@ -16,7 +16,9 @@ NOT_REPRODUCED = "not reproduced"
 QUASI_STATIC = "quasi-static"
 NOT_QUASI_STATIC = "not quasi-static"
 # The verdicts after which the report lists the likely reasons.
-FAILED = (NOT_REPRODUCED, NOT_QUASI_STATIC)
+HELD = "held"
+NOT_HELD = "not held"
+FAILED = (NOT_REPRODUCED, NOT_QUASI_STATIC, NOT_HELD)
 
 # (a), (e), quasi-static check: curves or values "the same" when within this fraction of their
 # mean (the check: of the faster test's curve; the issue's ±5 %).
@@ -483,6 +485,43 @@ def quasi_static(run):
                                   + ", ".join(f"{t.series}/{t.name}" for t in short))
     else:
         f.verdict = QUASI_STATIC
+    return f
+
+
+# The membrane holds σ3 when its measured stress stays within this fraction of it.
+MEMBRANE_TOLERANCE = 0.05
+
+
+def confinement(run):
+    """The simulation's check (not the paper's) that the membrane holds the confining
+    pressure. q/p′ is computed with σ3 = p (physics.md §7), so a membrane that carries more
+    than p confines the sample harder than the stress ratio says (as a servo that lagged the
+    bulging sample once did, docs/triaxial-cell.md)."""
+    f = Finding("", f"The membrane holds the confining pressure: its measured stress stays "
+                    f"within ±{MEMBRANE_TOLERANCE:.0%} of σ3 in every test",
+                f"for every test whose series.csv has the column membrane_stress (rate checks "
+                f"included), |membrane stress / σ3 − 1| ≤ {MEMBRANE_TOLERANCE:.0%} at every row "
+                f"after the first (the end of the isotropic stage)")
+    tests = [t for t in run.all_tests() + [check for check, _ in run.rate_checks()]
+             if "membrane_stress" in t.columns and len(t.axial) > 1]
+    if not tests:
+        f.verdict = not_evaluated("no series.csv with a membrane_stress column and two rows")
+        return f
+    held = True
+    for t in tests:
+        ratio = t.column("membrane_stress")[1:] / t.confining_pressure - 1
+        worst = int(np.argmax(np.abs(ratio)))
+        f.numbers.append(f"{t.series}/{t.name}: membrane stress {ratio.min():+.1%} to "
+                         f"{ratio.max():+.1%} of σ3 = {kpa(t)} (mean {ratio.mean():+.1%}; "
+                         f"furthest at εa = {pct(t.axial[1 + worst])})")
+        if abs(ratio[worst]) > MEMBRANE_TOLERANCE:
+            held = False
+            harder = "harder" if ratio.mean() > 0 else "less"
+            add_reasons(f, [f"{t.series}/{t.name}: the membrane carried {1 + ratio.min():.2f}–"
+                            f"{1 + ratio.max():.2f} × σ3 while q/p′ takes σ3, so its stress "
+                            f"ratios and volumetric strains are those of a sample confined "
+                            f"{harder} than σ3 on average"])
+    f.verdict = HELD if held else NOT_HELD
     return f
 
 

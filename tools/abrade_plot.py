@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
-from abrade_findings import FAILED, evaluate, k_text, pct, quasi_static
+from abrade_findings import FAILED, confinement, evaluate, k_text, pct, quasi_static
 from abrade_rundata import InputError, load_run, min_volume_index
 
 EXIT_INPUT_ERROR = 2
@@ -221,8 +221,9 @@ def finding_lines(finding):
     return lines + [""]
 
 
-def report_text(run, figures, findings, check):
-    """The whole report.md: `findings` are the paper's, `check` the quasi-static one."""
+def report_text(run, figures, findings, check, cell):
+    """The whole report.md: `findings` are the paper's, `check` the quasi-static one, `cell`
+    the confining pressure check."""
     lines = ["# Run report", "",
              f"Experiment: `{run.experiment or 'not named in run.json'}`; run folder "
              f"`{run.folder.resolve().name}`. Every number below is computed from the series.csv files by "
@@ -234,6 +235,8 @@ def report_text(run, figures, findings, check):
         lines += finding_lines(finding)
     lines += ["## Quasi-static check", ""]
     lines += finding_lines(check)
+    lines += ["## Confining pressure check", ""]
+    lines += finding_lines(cell)
     lines += ["## Figures", ""]
     for name, caption in figures:
         lines += [f"![{caption}](figures/{name})", "", f"*{caption}.*", ""]
@@ -257,7 +260,7 @@ def write_outputs(run):
         (staging / "figures").mkdir()
         figures = draw_figures(run, staging / "figures")
         (staging / "report.md").write_text(report_text(run, figures, evaluate(run),
-                                                       quasi_static(run)))
+                                                       quasi_static(run), confinement(run)))
         publish(staging, run.folder)
         return len(figures)
     finally:

@@ -17,6 +17,9 @@ import numpy as np
 REQUIRED_COLUMNS = ("axial_strain", "volumetric_strain", "stress_ratio", "sin_phi_mob",
                     "coordination", "inertial_number", "mass_lost_pct")
 
+# Columns read when present: an older series.csv may lack them.
+OPTIONAL_COLUMNS = ("membrane_stress",)
+
 # The paper's moving average: ± 4 neighbouring data points (a centred window of 9).
 HALF_WINDOW = 4
 
@@ -171,7 +174,8 @@ def _rate(entry, where):
 
 
 def read_series_csv(path):
-    """The REQUIRED_COLUMNS of one series.csv as arrays; None when it has no data rows yet.
+    """The REQUIRED_COLUMNS (and the OPTIONAL_COLUMNS it has) of one series.csv as arrays;
+    None when it has no data rows yet.
     Raises InputError naming the file, line and column of the first defect."""
     try:
         with open(path, newline="") as f:
@@ -185,8 +189,9 @@ def read_series_csv(path):
     data = [(number, row) for number, row in enumerate(rows[1:], start=2) if row]
     if not data:
         return None
-    position = {name: header.index(name) for name in REQUIRED_COLUMNS}
-    columns = {name: np.empty(len(data)) for name in REQUIRED_COLUMNS}
+    names = REQUIRED_COLUMNS + tuple(n for n in OPTIONAL_COLUMNS if n in header)
+    position = {name: header.index(name) for name in names}
+    columns = {name: np.empty(len(data)) for name in names}
     for i, (number, row) in enumerate(data):
         _expect(len(row) == len(header), f"{path}:{number}",
                 f"{len(header)} comma-separated cells as in the header, got {len(row)}")

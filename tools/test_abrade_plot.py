@@ -27,7 +27,7 @@ TOOLS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TOOLS))
 
 import abrade_plot  # noqa: E402
-from abrade_findings import evaluate, quasi_static  # noqa: E402
+from abrade_findings import confinement, evaluate, quasi_static  # noqa: E402
 from abrade_rundata import load_run, moving_average  # noqa: E402
 
 HEADER = ("axial_strain,volumetric_strain,sigma1,sigma3,q,p,stress_ratio,sin_phi_mob,"
@@ -40,9 +40,10 @@ PAPER_RATES = {30e3: 0.08, 60e3: 0.1, 120e3: 0.1}
 
 
 def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, mass=0.0,
-                noise=0.0, seed=1, inertial=1e-4, coordination=5.0, end=END):
+                noise=0.0, seed=1, inertial=1e-4, coordination=5.0, end=END, membrane_drift=0.0):
     """The rows of one synthetic series.csv up to εa = end, with uniform multiplicative noise
-    ±noise (the rows a seed gives up to a shorter end are the first rows of a longer test)."""
+    ±noise (the rows a seed gives up to a shorter end are the first rows of a longer test);
+    the membrane's stress rises linearly to (1 + membrane_drift) σ3 at εa = END."""
     rng = np.random.default_rng(seed)
     axial = STEP * np.arange(int(round(end / STEP)) + 1)
     ratio = amplitude * (1 - np.exp(-axial / e0)) * (1 + rng.uniform(-noise, noise, axial.size))
@@ -52,9 +53,11 @@ def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, ma
     q = ratio * p
     sin_phi = q / (q + 2 * pressure)
     lost = mass * axial / END
+    membrane = pressure * (1 + membrane_drift * axial / END)
     return [(a, v, pressure + qq, pressure, qq, pp, r, s, coordination, 1e-3, inertial, m,
-             pressure, 0.1 * a)
-            for a, v, qq, pp, r, s, m in zip(axial, volume, q, p, ratio, sin_phi, lost)]
+             c, 0.1 * a)
+            for a, v, qq, pp, r, s, m, c in zip(axial, volume, q, p, ratio, sin_phi, lost,
+                                                membrane)]
 
 
 def write_run(folder, series):
@@ -134,7 +137,7 @@ def run_tool(folder):
 def report_only(folder):
     """The report.md text of a run, without drawing its figures (faster)."""
     run = load_run(folder)
-    return abrade_plot.report_text(run, [], evaluate(run), quasi_static(run))
+    return abrade_plot.report_text(run, [], evaluate(run), quasi_static(run), confinement(run))
 
 
 def verdict_of(section):
@@ -419,6 +422,38 @@ class RateCheck(InRunFolder):
         run = load_run(self.folder)
         self.assertEqual(run.rate_checks(), [])
         self.assertEqual(len(run.all_tests()), 3)
+
+
+class ConfiningPressure(InRunFolder):
+    def section(self, drift, header=HEADER):
+        """The confining pressure section of a k = 0 run at 30 and 60 kPa whose 60 kPa
+        membrane drifts to (1 + drift) σ3, its CSVs written with `header`."""
+        write_run(self.folder, {"k0": (0.0, {
+            "p30": (30e3, series_rows(30e3)), "p60": (60e3, series_rows(60e3, membrane_drift=drift))})})
+        if header != HEADER:
+            for path in self.folder.glob("k0/*/series.csv"):
+                lines = path.read_text().splitlines()
+                kept = [i for i, name in enumerate(HEADER.split(",")) if name in header.split(",")]
+                path.write_text("\n".join(",".join(line.split(",")[i] for i in kept)
+                                          for line in lines) + "\n")
+        return report_only(self.folder).split("## Confining pressure check")[1].split("## Figures")[0]
+
+    def test_a_membrane_within_four_percent_holds(self):
+        section = self.section(0.04)
+        self.assertEqual(verdict_of(section), "held")
+        self.assertIn("k0/p60: membrane stress +0.0% to +4.0% of σ3 = 60 kPa", section)
+
+    def test_a_membrane_drifting_to_twice_the_pressure_does_not(self):
+        section = self.section(1.0)
+        self.assertEqual(verdict_of(section), "not held")
+        self.assertIn("+0.5% to +100.0% of σ3 = 60 kPa (mean +50.2%", section)
+        self.assertIn("–2.00 × σ3 while q/p′ takes σ3", section)
+        self.assertIn("confined harder than σ3 on average", section)
+
+    def test_a_series_csv_without_the_column_is_not_evaluated(self):
+        header = ",".join(n for n in HEADER.split(",") if n != "membrane_stress")
+        section = self.section(1.0, header=header)
+        self.assertTrue(verdict_of(section).startswith("not evaluated"), section)
 
 
 class BadInput(InRunFolder):
