@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 namespace abrade {
 
@@ -32,41 +33,31 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
         for (const std::int32_t v : t)
             m_areaVectors[std::size_t(v)] += third;
     }
+    m_normals.resize(x.size());
+    for (std::size_t v = 0; v < x.size(); ++v)
+        m_normals[v] = m_areaVectors[v].normalized();
+    // One pass over the membrane's contacts gives each vertex its stiffness k_v = Σ w² k_n and
+    // the normal speed u_v of the particle surface at its contacts, weighted alike.
     m_stiffness.assign(x.size(), 0);
+    m_followSpeed.assign(x.size(), 0);
+    const BodyStore& bodies = sim.bodies();
+    const std::span<const BodyId> bodyOf = sim.sphereBodies();
     const MeshContactList& contacts = sim.meshContacts();
     for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
         if (contacts.mesh(g) != m_cell.membrane) continue;
+        const BodyId b = bodyOf[std::size_t(contacts.sphere(g))];
         for (const MeshWallContact& c : contacts.contacts(g)) {
             const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
             const Real k = normalStiffness(c.output);
-            for (int corner = 0; corner < 3; ++corner)
-                m_stiffness[std::size_t(t[corner])] +=
-                    c.barycentric[corner] * c.barycentric[corner] * k;
-        }
-    }
-}
-
-void MembraneServo::updateFollowSpeeds(const Simulation& sim) {
-    const auto x = sim.meshVertices(m_cell.membrane);
-    const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
-    const BodyStore& bodies = sim.bodies();
-    m_followSpeed.assign(x.size(), 0);
-    const MeshContactList& contacts = sim.meshContacts();
-    for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
-        if (contacts.mesh(g) != m_cell.membrane) continue;
-        const BodyId b = sim.sphereBody(contacts.sphere(g));
-        for (const MeshWallContact& c : contacts.contacts(g)) {
-            const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
             const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
                                c.barycentric[2] * x[t[2]];
             const Vec3 surface =
                 bodies.velocity[b] + bodies.angularVelocity[b].cross(point - bodies.position[b]);
-            const Real k = normalStiffness(c.output);
             for (int corner = 0; corner < 3; ++corner) {
                 const std::size_t v = std::size_t(t[corner]);
-                const Vec3 normal = m_areaVectors[v].normalized();
-                m_followSpeed[v] +=
-                    c.barycentric[corner] * c.barycentric[corner] * k * surface.dot(normal);
+                const Real weighted = c.barycentric[corner] * c.barycentric[corner] * k;
+                m_stiffness[v] += weighted;
+                m_followSpeed[v] += weighted * surface.dot(m_normals[v]);
             }
         }
     }
@@ -81,7 +72,6 @@ std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
 
 const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
     updateGeometry(sim);
-    updateFollowSpeeds(sim);
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());

@@ -53,26 +53,27 @@ private:
     /// The servo velocity of every membrane vertex for confining pressure `pressure` (Pa),
     /// from the forces and contacts of the last step: along the vertex normal, magnitude
     /// u_v + relaxation · (F_c·n − p A_v) / (k_v Δt), with u_v the normal speed of the
-    /// particles at its contacts (followSpeeds), outward when the particles push harder than
+    /// particles at its contacts (updateGeometry), outward when the particles push harder than
     /// the pressure, inward no faster than membraneWrapSpeed. A vertex without contacts moves
     /// in at that speed.
     /// An end ring follows its neighbour ring radially, so the end rows stay upright
     /// (docs/triaxial-cell.md: servoed, the top ring tucked in; clamped, its row folded).
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
 
+    /// Each vertex's area vector and normal, its contact stiffness k_v = Σ w² k_n, and u_v,
+    /// the normal speed of the particle surface at its contacts weighted alike. Followed, a
+    /// membrane moving with its particles keeps their overlaps, and the servo corrects only
+    /// the force error: without it the error that drives the vertex at the particles' speed,
+    /// k_v u_v Δt / relaxation, was a lag of several % of p at the paper's rate
+    /// (docs/triaxial-cell.md).
     void updateGeometry(const Simulation& sim);
-    /// u_v of every vertex: the normal speed of the particle surface at its contacts,
-    /// weighted as k_v sums their stiffness (w² k_n). Followed, a membrane moving with its
-    /// particles keeps their overlaps, and the servo corrects only the force error: without
-    /// it the error that drives the vertex at the particles' speed, k_v u_v Δt / relaxation,
-    /// was a lag of several % of p at the paper's rate (docs/triaxial-cell.md).
-    void updateFollowSpeeds(const Simulation& sim);
     /// The vertices the servo balances, [first, end): all but the two end rings.
     std::pair<std::size_t, std::size_t> servoedVertices() const;
 
     TriaxialCell m_cell;
     ServoSettings m_settings;
     std::vector<Vec3> m_areaVectors; ///< Σ of a third of the adjacent facets' outward area vectors
+    std::vector<Vec3> m_normals;     ///< the area vectors, normalised
     std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
     std::vector<Real> m_followSpeed; ///< u_v, m/s along the vertex normal
     std::vector<Vec3> m_velocities;

@@ -123,8 +123,6 @@ public:
     const BodyStore& bodies() const { return m_bodies; }
     /// The member spheres, all placed at the current body positions.
     const SphereStore& spheres();
-    /// The body a sphere belongs to (valid even while member positions are stale).
-    BodyId sphereBody(SphereId sphere) const { return m_spheres.body[std::size_t(sphere)]; }
     /// The body of every sphere (no need to place the members for this).
     std::span<const BodyId> sphereBodies() const { return m_spheres.body; }
     /// The material of every sphere.
