@@ -211,6 +211,15 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         wear.flush(sim);
         maybeMeasure(true, "end");
         state.part = kDone;
+        // The cost of the test, for the benchmark figures (docs/paper-run.md): a resumed test
+        // counts only the steps and wall time of this process.
+        const Real wall = std::chrono::duration<Real>(Clock::now() - wallStart).count();
+        const std::int64_t steps = sim.stepCount() - firstStep;
+        outputs.progress(fmt::format(
+            "[{}] done: axial strain {:.3f}% after {:.4f} s simulated, this process {} steps "
+            "in {:.1f} min, {:.3f} ms per step",
+            test.name, 100 * gauge.axialStrain(sim), sim.time() - state.startTime, steps, wall / 60,
+            steps > 0 ? 1e3 * wall / Real(steps) : 0));
     }
     setCellMotion(sim, cell, 0, {});
 }
