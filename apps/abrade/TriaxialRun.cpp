@@ -68,7 +68,7 @@ public:
         if (o.threads > 0) m_config.run.threads = o.threads;
         m_out = o.outDir.empty() ? m_config.output.directory : std::filesystem::path(o.outDir);
         m_servo = ServoSettings{m_config.cell.servoRelaxation, m_config.cell.membraneWrapSpeed,
-                                m_config.cell.platenMaxSpeed};
+                                m_config.cell.membraneContactSpeed, m_config.cell.platenMaxSpeed};
         m_series = seriesLayouts(m_config, m_out);
         for (std::size_t s = 0; s < m_series.size(); ++s) {
             m_jobs.push_back(Job{s, -1, m_series[s].name});

@@ -151,6 +151,7 @@ add_library(abrade_sanitized_lab STATIC EXCLUDE_FROM_ALL
 target_link_libraries(abrade_sanitized_lab PUBLIC abrade_sanitized_engine abrade_parsers)
 target_compile_options(abrade_sanitized_lab PRIVATE -Wno-pass-failed)
 add_executable(abrade_sanitized_lab_tests EXCLUDE_FROM_ALL
+  ${ABRADE_UNIT}/lab/CellServoTest.cpp
   ${ABRADE_UNIT}/lab/IsotropicCompressionTest.cpp
   ${ABRADE_UNIT}/lab/SamplePreparationTest.cpp
   ${ABRADE_UNIT}/lab/ShearTestTest.cpp

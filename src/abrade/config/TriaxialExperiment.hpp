@@ -136,9 +136,10 @@ struct CellConfig {
     MaterialId membraneMaterial = 0;
     /// Fraction of its force error a servo corrects per step, in (0, 1) (docs/triaxial-cell.md).
     Real servoRelaxation = 0.2;
-    /// Largest inward speed of a membrane vertex (wrapping into the sample's surface), m/s;
-    /// outward the servo is not capped.
-    Real membraneWrapSpeed = 0.02;
+    /// Inward speed of a membrane vertex without contacts (wrapping into the sample's
+    /// surface) and largest inward speed of one with contacts, m/s; outward the servo is not
+    /// capped (ServoSettings).
+    Real membraneWrapSpeed = 0.02, membraneContactSpeed = 0.1;
     /// Largest speed of a servo-controlled platen, m/s.
     Real platenMaxSpeed = 0.02;
     /// Verlet skin (m) of the isotropic stages and the shear tests, > 0; std::nullopt:

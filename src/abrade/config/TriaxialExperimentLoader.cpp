@@ -153,9 +153,10 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
                      MaterialId particleMaterial) {
     CellConfig cell;
     cell.platenMaterial = particleMaterial;
-    const std::optional<TomlReader> section = root.optionalTable(
-        "cell", {"membrane_around", "membrane_rows", "platen_material", "membrane_material",
-                 "servo_relaxation", "membrane_wrap_speed", "platen_max_speed", "skin"});
+    const std::optional<TomlReader> section =
+        root.optionalTable("cell", {"membrane_around", "membrane_rows", "platen_material",
+                                    "membrane_material", "servo_relaxation", "membrane_wrap_speed",
+                                    "membrane_contact_speed", "platen_max_speed", "skin"});
     if (!section || !section->has("membrane_material"))
         cell.membraneMaterial = addFrictionlessMembrane(materials, particleMaterial);
     if (!section) return cell;
@@ -169,6 +170,9 @@ CellConfig parseCell(const TomlReader& root, std::vector<MaterialConfig>& materi
         section->optionalReal("servo_relaxation", kOpenFraction).value_or(cell.servoRelaxation);
     cell.membraneWrapSpeed = section->optionalReal("membrane_wrap_speed", Interval::positive())
                                  .value_or(cell.membraneWrapSpeed);
+    cell.membraneContactSpeed =
+        section->optionalReal("membrane_contact_speed", Interval::positive())
+            .value_or(cell.membraneContactSpeed);
     cell.platenMaxSpeed = section->optionalReal("platen_max_speed", Interval::positive())
                               .value_or(cell.platenMaxSpeed);
     cell.skin = section->optionalReal("skin", Interval::positive());

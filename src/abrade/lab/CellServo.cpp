@@ -83,16 +83,15 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
         const Real excess = forces[v].dot(n) - pressure * area;
         // With the particles, plus the correction of the force error; inward no faster than
-        // the wrapping speed, outward as fast as the servo asks, so the membrane gives way to
+        // the contact speed, outward as fast as the servo asks, so the membrane gives way to
         // a bulging sample at any strain rate. The correction needs no outward cap: with
         // k_n = 1.5 F_n/δ it moves a contact point by at most relaxation/1.5 of its overlap
         // per step (docs/triaxial-cell.md).
-        const Real wrap = m_settings.membraneWrapSpeed;
         const Real speed = m_stiffness[v] > 0
                                ? std::max(m_followSpeed[v] + m_settings.relaxation * excess /
                                                                  (m_stiffness[v] * dt),
-                                          -wrap)
-                               : -wrap;
+                                          -m_settings.membraneContactSpeed)
+                               : -m_settings.membraneWrapSpeed;
         m_velocities[v] = speed * n;
     }
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring

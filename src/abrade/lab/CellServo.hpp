@@ -16,15 +16,31 @@ namespace abrade {
 struct ServoSettings {
     /// Fraction of the force error corrected per step, in (0, 1).
     Real relaxation = 0.2;
-    /// Largest inward speed of a membrane vertex, m/s. A vertex without contacts moves in at
-    /// this speed: with no stiffness (physics.md §7) the membrane wraps into the voids at the
-    /// surface of the sample until it meets a particle. (Faster than this, measured on a
-    /// small sample, the wrapping vertices outrun their neighbours' contacts and the
-    /// membrane folds through the sample.) Outward a vertex is not capped.
+    /// Inward speed of a membrane vertex without contacts, m/s: with no stiffness (physics.md
+    /// §7) the membrane wraps into the voids at the surface of the sample until it meets a
+    /// particle. (Faster than this, measured on a small sample, the wrapping vertices outrun
+    /// their neighbours' contacts and the membrane folds through the sample.)
     Real membraneWrapSpeed = 0.02;
+    /// Largest inward speed of a membrane vertex that carries contacts in a shear test, m/s
+    /// (isotropic stages: wrappingSettings). Its servo term is bounded by the stiffness of
+    /// those contacts; the cap holds back only a vertex whose contacts barely touch it (k_v
+    /// small). Capped at the wrapping speed, a tenth of the paper-scale membrane was held
+    /// back so in shear and the membrane carried 3–5% less than p (docs/triaxial-cell.md).
+    /// Outward a vertex is not capped.
+    Real membraneContactSpeed = 0.1;
     /// Largest speed of a servo-controlled platen, m/s.
     Real platenMaxSpeed = 0.02;
 };
+
+/// The settings of an isotropic stage, where the membrane wraps the sample: every vertex moves
+/// in no faster than the wrapping speed, with contacts or without. (With contacts at five
+/// times that, vertices touching a particle only near a far corner of their facets ran ahead
+/// of their neighbours into the voids of the sample's surface, and the membrane folded
+/// through the small test sample.)
+inline ServoSettings wrappingSettings(ServoSettings settings) {
+    settings.membraneContactSpeed = settings.membraneWrapSpeed;
+    return settings;
+}
 
 /// The membrane's stress as its vertices carry it.
 struct MembraneStress {
@@ -54,8 +70,8 @@ private:
     /// from the forces and contacts of the last step: along the vertex normal, magnitude
     /// u_v + relaxation · (F_c·n − p A_v) / (k_v Δt), with u_v the normal speed of the
     /// particles at its contacts (updateGeometry), outward when the particles push harder than
-    /// the pressure, inward no faster than membraneWrapSpeed. A vertex without contacts moves
-    /// in at that speed.
+    /// the pressure, inward no faster than membraneContactSpeed. A vertex without contacts
+    /// moves in at membraneWrapSpeed.
     /// An end ring follows its neighbour ring radially, so the end rows stay upright
     /// (docs/triaxial-cell.md: servoed, the top ring tucked in; clamped, its row folded).
     const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);

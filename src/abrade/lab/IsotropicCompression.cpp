@@ -27,7 +27,7 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                                       IsotropicStageState state,
                                       const IsotropicCheckpoints& checkpoints) {
     using Clock = std::chrono::steady_clock;
-    MembraneServo membrane(cell, servo);
+    MembraneServo membrane(cell, wrappingSettings(servo));
     if (state.firstStep < 0) state = {stage.name, sim.time(), sim.stepCount()};
     if (state.stage != stage.name)
         throw std::invalid_argument(fmt::format(

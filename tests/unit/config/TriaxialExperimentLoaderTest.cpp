@@ -55,6 +55,8 @@ TEST(TriaxialExperimentLoader, DefaultsAreThePapersCell) {
     EXPECT_EQ(c.cell.membraneAround * c.cell.membraneRows * 2, 4320);
     EXPECT_EQ(c.cell.platenMaterial, 0);
     EXPECT_FALSE(c.cell.skin);
+    EXPECT_EQ(c.cell.membraneWrapSpeed, 0.02);
+    EXPECT_EQ(c.cell.membraneContactSpeed, 0.1);
     // The membrane: the particles' elastic properties without friction, as a material of its
     // own after the file's.
     ASSERT_EQ(c.materials.size(), 3u);
@@ -80,6 +82,8 @@ TEST(TriaxialExperimentLoader, ReadsStagesTestsAndACustomGrading) {
 [cell]
 membrane_material = "latex"
 skin = 1e-4
+membrane_wrap_speed = 0.03
+membrane_contact_speed = 0.2
 
 [[stage]]
 name = "iso30"
@@ -107,6 +111,8 @@ final_axial_strain = 0.05
     EXPECT_EQ(c.tests[0].axialStrainRate, 0.05);
     EXPECT_EQ(c.cell.membraneMaterial, 1);
     EXPECT_EQ(c.cell.skin, 1e-4);
+    EXPECT_EQ(c.cell.membraneWrapSpeed, 0.03);
+    EXPECT_EQ(c.cell.membraneContactSpeed, 0.2);
 
     std::string custom = kMinimal;
     custom.replace(custom.find("count = 700"), 11,
@@ -237,6 +243,8 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "[[test]]\nname = \"t\"\nfrom = \"a\"\nwear_coefficients = [0, 0]\n[sample]",
          "key 'test[0].wear_coefficients[1]': expected a coefficient not given before"},
         {"[sample]", "[cell]\nskin = 0\n[sample]", "key 'cell.skin': expected a number > 0"},
+        {"[sample]", "[cell]\nmembrane_contact_speed = -1\n[sample]",
+         "key 'cell.membrane_contact_speed': expected a number > 0"},
         {"[sample]", "[cell]\nplaten_material = \"steel\"\n[sample]",
          "key 'cell.platen_material': expected the name of a [[material]]"},
         {"[sample]", "[wear]\ncoefficients = [0, -1e-8]\n[sample]",

@@ -34,7 +34,6 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     Simulation& sim = *sample.sim;
     ClumpWear noWear(sim, WearSettings{});
     test::compressSmallSample(sample, noWear);
-    const ServoSettings servo = test::smallSampleServo();
     const IsotropicStageConfig stage = test::smallSampleStage();
 
     const ShearTestConfig test = test::shortShear(0.5, 0.02);

@@ -45,9 +45,11 @@ inline TriaxialExperimentConfig smallSample(const std::filesystem::path& folder)
 }
 
 /// The servo settings for the soft test rock: its overlaps are 40 times those of granite, so
-/// the caps may be 5 times the default.
+/// the wrapping and platen caps may be 5 times the default. The contact cap is the wrapping
+/// speed: at 0.5 m/s the membrane in the fast-platen shear test read 3.1% above p on average,
+/// against 2.5% at 0.1 m/s (docs/triaxial-cell.md).
 inline ServoSettings smallSampleServo() {
-    return ServoSettings{0.2, 0.1, 0.1};
+    return ServoSettings{0.2, 0.1, 0.1, 0.1};
 }
 
 /// An isotropic stage to 5 kPa.

@@ -1,0 +1,87 @@
+// The membrane servo's inward caps, on one fixed sphere touching a membrane facet lightly: the
+// facet's three vertices, far underloaded, move in at the contact speed in a shear test and at
+// the wrapping speed in an isotropic stage (wrappingSettings); the vertices without contacts
+// wrap in at the wrapping speed in both.
+
+#include "abrade/lab/CellServo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+
+namespace abrade {
+namespace {
+
+constexpr Real kRadius = 0.15, kHeight = 0.45, kSphere = 0.005;
+constexpr int kAround = 16, kRows = 8;
+
+struct TouchedFacet {
+    Simulation sim;
+    TriaxialCell cell;
+    std::array<std::int32_t, 3> vertices;
+};
+
+// A fixed sphere overlapping by `overlap` the centre of the membrane facet nearest the
+// mid-height point on the x axis, after one step that finds the contact and its force.
+TouchedFacet touchedFacet(Real overlap) {
+    SimulationSettings settings;
+    settings.fixedTimeStep = 1e-7;
+    TouchedFacet f{Simulation(settings), {}, {}};
+    const MaterialId m = f.sim.addMaterial(Material{"ballast", 28e9, 0.25, 0.5, 2650, false});
+    f.cell = addTriaxialCell(f.sim, kRadius, kHeight, kAround, kRows, m, m);
+    const auto x = f.sim.meshVertices(f.cell.membrane);
+    const auto& triangles = f.sim.meshes()[std::size_t(f.cell.membrane)].mesh.triangles;
+    Real nearest = std::numeric_limits<Real>::infinity();
+    Vec3 centre = Vec3::Zero(), normal = Vec3::Zero();
+    for (const auto& t : triangles) {
+        const Vec3 c = (x[t[0]] + x[t[1]] + x[t[2]]) / 3;
+        const Real d = (c - Vec3(kRadius, 0, kHeight / 2)).norm();
+        if (d >= nearest) continue;
+        nearest = d;
+        centre = c;
+        normal = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized(); // outward
+        f.vertices = t;
+    }
+    const BodyId sphere = f.sim.addSphere(centre - (kSphere - overlap) * normal, kSphere, m);
+    f.sim.setMotion(sphere, Motion::Fixed);
+    f.sim.step();
+    return f;
+}
+
+// The vertex velocities the servo sets for confining pressure `pressure`.
+std::span<const Vec3> servoVelocities(TouchedFacet& f, const ServoSettings& settings,
+                                      Real pressure) {
+    MembraneServo servo(f.cell, settings);
+    servo.drive(f.sim, pressure, 0);
+    return f.sim.meshes()[std::size_t(f.cell.membrane)].vertexVelocities;
+}
+
+TEST(MembraneServo, AnUnderloadedVertexMovesInAtTheContactSpeedInShearAndAtTheWrapSpeedInAStage) {
+    TouchedFacet f = touchedFacet(1e-8);
+    ASSERT_EQ(f.sim.meshContacts().groupCount(), 1);
+    ASSERT_EQ(f.sim.meshContacts().contacts(0).size(), 1u);
+    ServoSettings settings;
+    settings.membraneWrapSpeed = 0.02;
+    settings.membraneContactSpeed = 0.1;
+    const Real pressure = 1e5; // far more than the light contact carries
+    const std::span<const Vec3> shear = servoVelocities(f, settings, pressure);
+    const std::vector<Vec3> inShear(shear.begin(), shear.end());
+    const std::span<const Vec3> stage = servoVelocities(f, wrappingSettings(settings), pressure);
+    const auto x = f.sim.meshVertices(f.cell.membrane);
+    // The servoed rings; the end rings follow their neighbours.
+    for (std::size_t v = kAround; v < std::size_t(kRows * kAround); ++v) {
+        const bool touched = std::ranges::find(f.vertices, std::int32_t(v)) != f.vertices.end();
+        const Vec3 radial(x[v].x(), x[v].y(), 0);
+        // Inward, and at the cap.
+        EXPECT_LT(inShear[v].dot(radial), 0) << v;
+        EXPECT_LT(stage[v].dot(radial), 0) << v;
+        EXPECT_NEAR(inShear[v].norm(),
+                    touched ? settings.membraneContactSpeed : settings.membraneWrapSpeed, 1e-12)
+            << v;
+        EXPECT_NEAR(stage[v].norm(), settings.membraneWrapSpeed, 1e-12) << v;
+    }
+}
+
+} // namespace
+} // namespace abrade
