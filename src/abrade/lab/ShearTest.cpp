@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -153,9 +154,11 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
             const Real wall = std::chrono::duration<Real>(now - wallStart).count();
             const Real stepsPerSecond = Real(sim.stepCount() - firstStep) / wall;
             // Time left at the strain rate of this process so far (the strain-controlled
-            // part is most of a test and runs at a constant rate).
+            // part is most of a test and runs at a constant rate); none at the last row, which
+            // may lie past the final strain.
             const Real done = strain - firstStrain;
-            const Real left = done > 0 ? wall * (test.finalAxialStrain - strain) / done : 0;
+            const Real left =
+                done > 0 ? wall * std::max(Real(0), test.finalAxialStrain - strain) / done : 0;
             outputs.progress(fmt::format(
                 "[{}] {}: axial strain {:.3f}%, q/p {:.4f}, volumetric {:.3f}%, I {:.2g}, "
                 "mass lost {:.4f}%, dt {:.3g} s, {:.0f} steps/s, about {} left",
