@@ -77,9 +77,8 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
     const auto [first, end] = servoedVertices();
     for (std::size_t v = first; v < end; ++v) {
-        const Vec3& a = m_areaVectors[v];
-        const Real area = a.norm();
-        const Vec3 n = a / area;
+        const Vec3& n = m_normals[v];
+        const Real area = m_areaVectors[v].norm();
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
         const Real excess = forces[v].dot(n) - pressure * area;
         // With the particles, plus the correction of the force error; inward no faster than
@@ -123,9 +122,8 @@ MembraneStress MembraneServo::stress(const Simulation& sim) {
     // converged servo reads p; the end rings follow their neighbours (velocities).
     const auto [first, end] = servoedVertices();
     for (std::size_t v = first; v < end; ++v) {
-        const Vec3& av = m_areaVectors[v];
-        const Real a = av.norm();
-        const Real f = forces[v].dot(av / a);
+        const Real a = m_areaVectors[v].norm();
+        const Real f = forces[v].dot(m_normals[v]);
         force += f;
         area += a;
         const Real local = f / a;

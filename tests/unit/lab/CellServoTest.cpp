@@ -1,7 +1,9 @@
-// The membrane servo's inward caps, on one fixed sphere touching a membrane facet lightly: the
+// The membrane servo on one sphere touching a membrane facet lightly. Its inward caps: the
 // facet's three vertices, far underloaded, move in at the contact speed in a shear test and at
 // the wrapping speed in an isotropic stage (wrappingSettings); the vertices without contacts
-// wrap in at the wrapping speed in both.
+// wrap in at the wrapping speed in both. Its follow speed: a sphere moving at v and spinning at
+// ω adds (v + ω × r) · n, the normal speed of its surface at the contact, to the speed of each
+// vertex of the touched facet, and nothing to the others.
 
 #include "abrade/lab/CellServo.hpp"
 
@@ -20,6 +22,8 @@ struct TouchedFacet {
     Simulation sim;
     TriaxialCell cell;
     std::array<std::int32_t, 3> vertices;
+    BodyId sphere = 0;
+    Vec3 contactPoint = Vec3::Zero(); ///< the facet's centroid
 };
 
 // A fixed sphere overlapping by `overlap` the centre of the membrane facet nearest the
@@ -43,7 +47,9 @@ TouchedFacet touchedFacet(Real overlap) {
         normal = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized(); // outward
         f.vertices = t;
     }
-    const BodyId sphere = f.sim.addSphere(centre - (kSphere - overlap) * normal, kSphere, m);
+    f.contactPoint = centre;
+    const BodyId sphere = f.sphere =
+        f.sim.addSphere(centre - (kSphere - overlap) * normal, kSphere, m);
     f.sim.setMotion(sphere, Motion::Fixed);
     f.sim.step();
     return f;
@@ -80,6 +86,32 @@ TEST(MembraneServo, AnUnderloadedVertexMovesInAtTheContactSpeedInShearAndAtTheWr
                     touched ? settings.membraneContactSpeed : settings.membraneWrapSpeed, 1e-12)
             << v;
         EXPECT_NEAR(stage[v].norm(), settings.membraneWrapSpeed, 1e-12) << v;
+    }
+}
+
+TEST(MembraneServo, AVertexFollowsTheNormalSpeedOfTheParticleSurfaceItTouches) {
+    // A pressure far below the contact's load, so that every touched vertex moves out, where
+    // the servo has no cap, at rest and moving alike.
+    const Real pressure = 1;
+    TouchedFacet f = touchedFacet(1e-6);
+    const ServoSettings settings;
+    const std::span<const Vec3> at = servoVelocities(f, settings, pressure);
+    const std::vector<Vec3> atRest(at.begin(), at.end());
+    // The same contacts and forces, the sphere now moving out and spinning about z.
+    const Vec3 velocity(0.05, 0.01, 0), spin(0, 0, 3);
+    f.sim.setMotion(f.sphere, Motion::Prescribed, velocity, spin);
+    const Vec3 surface =
+        velocity + spin.cross(f.contactPoint - f.sim.bodies().position[std::size_t(f.sphere)]);
+    const std::span<const Vec3> followed = servoVelocities(f, settings, pressure);
+    for (std::size_t v = kAround; v < std::size_t(kRows * kAround); ++v) {
+        const bool touched = std::ranges::find(f.vertices, std::int32_t(v)) != f.vertices.end();
+        const Vec3 n = atRest[v].normalized(); // the vertex normal, up to its sign
+        const Vec3 expected = touched ? Vec3(surface.dot(n) * n) : Vec3::Zero();
+        EXPECT_NEAR((followed[v] - atRest[v] - expected).norm(), 0.0, 1e-12) << v;
+        if (touched) {
+            EXPECT_GT(atRest[v].dot(f.contactPoint), 0) << v; // outward
+            EXPECT_GT(std::abs(surface.dot(n)), 0.5 * velocity.norm()) << v;
+        }
     }
 }
 

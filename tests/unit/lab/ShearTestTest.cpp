@@ -30,14 +30,13 @@ std::vector<ShearMeasurement> shearRows(PreparedSample& sample, const ShearTestC
 }
 
 TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
-    PreparedSample sample = test::preparedSmallSample("shear");
-    Simulation& sim = *sample.sim;
-    ClumpWear noWear(sim, WearSettings{});
-    test::compressSmallSample(sample, noWear);
+    test::CompressedSmallSample compressed("shear");
+    const Simulation& sim = *compressed.sample.sim;
     const IsotropicStageConfig stage = test::smallSampleStage();
 
     const ShearTestConfig test = test::shortShear(0.5, 0.02);
-    const std::vector<ShearMeasurement> rows = shearRows(sample, test, noWear);
+    const std::vector<ShearMeasurement> rows =
+        shearRows(compressed.sample, test, compressed.noWear);
 
     ASSERT_GE(rows.size(), 20u);
     EXPECT_EQ(rows.front().axialStrain, 0.0);
@@ -80,16 +79,14 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
 // measured, the membrane's stress over the rows: mean +2.5% of p and largest +3.3%; without
 // the servo following the particles +3.3% and +5.5%; with the two-way cap +24% and +38%.
 TEST(ShearTest, TheMembraneHoldsThePressureWhenThePlatenOutrunsItsWrappingSpeed) {
-    PreparedSample sample = test::preparedSmallSample("shear-fast-platen");
-    Simulation& sim = *sample.sim;
-    ClumpWear noWear(sim, WearSettings{});
-    test::compressSmallSample(sample, noWear);
+    test::CompressedSmallSample compressed("shear-fast-platen");
     const ServoSettings servo = test::smallSampleServo();
     const IsotropicStageConfig stage = test::smallSampleStage();
 
     ShearTestConfig test = test::shortShear(0, 0.02);
-    test.axialStrainRate = 2 * servo.membraneWrapSpeed / sample.report.height;
-    const std::vector<ShearMeasurement> rows = shearRows(sample, test, noWear);
+    test.axialStrainRate = 2 * servo.membraneWrapSpeed / compressed.sample.report.height;
+    const std::vector<ShearMeasurement> rows =
+        shearRows(compressed.sample, test, compressed.noWear);
 
     ASSERT_GE(rows.size(), 20u);
     Real largest = 0, mean = 0;

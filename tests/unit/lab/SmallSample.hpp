@@ -73,6 +73,17 @@ inline void compressSmallSample(PreparedSample& sample, ClumpWear& wear) {
                           [](const std::string&) {});
 }
 
+/// The small sample prepared in `name` and compressed without wear (`noWear`, which the
+/// shear tests without wear go on with).
+struct CompressedSmallSample {
+    explicit CompressedSmallSample(const std::string& name)
+        : sample(preparedSmallSample(name)), noWear(*sample.sim, WearSettings{}) {
+        compressSmallSample(sample, noWear);
+    }
+    PreparedSample sample;
+    ClumpWear noWear;
+};
+
 /// A short shear test: stress-controlled to q/p' = `ratio` at 50 kPa/s (none when 0), then at
 /// 0.2 /s to `finalStrain`, a row every 0.1%.
 inline ShearTestConfig shortShear(Real ratio, Real finalStrain) {

@@ -22,10 +22,9 @@ struct WornShear {
 
 // The small sample compressed to 5 kPa without wear, then sheared to 3% with `settings`.
 WornShear shearWithWear(const WearSettings& settings) {
-    PreparedSample sample = test::preparedSmallSample("wear-in-shear");
+    test::CompressedSmallSample compressed("wear-in-shear");
+    const PreparedSample& sample = compressed.sample;
     Simulation& sim = *sample.sim;
-    ClumpWear noWear(sim, WearSettings{});
-    test::compressSmallSample(sample, noWear);
     const ServoSettings servo = test::smallSampleServo();
     const IsotropicStageConfig stage = test::smallSampleStage();
 
