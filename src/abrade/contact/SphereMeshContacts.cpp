@@ -87,6 +87,18 @@ bool preferred(const MeshContact& x, const MeshContact& y) {
 
 } // namespace
 
+bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
+                               const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, offset = centre - a;
+    const Vec3 n = ab.cross(ac);
+    const Real n2 = n.squaredNorm();
+    // A sliver: its normal carries a roundoff of ε / sine, so its plane is not trusted.
+    if (n2 < 1e-8 * ab.squaredNorm() * ac.squaredNorm()) return false;
+    const Real height = n.dot(offset);
+    const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
+    return height * height > reach * reach * n2;
+}
+
 void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, const Vec3& centre,
                         Real radius, std::span<const std::int32_t> candidateTriangles,
                         std::vector<MeshContact>& out) {
@@ -99,6 +111,8 @@ void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, 
         const Vec3& a = vertexOf(mesh, tri[0]);
         const Vec3& b = vertexOf(mesh, tri[1]);
         const Vec3& c = vertexOf(mesh, tri[2]);
+        // Most candidates of a step lie within the skin but touch nothing.
+        if (sphereBeyondTrianglePlane(centre, radius, a, b, c)) continue;
         const TriangleClosestPoint closest = closestPointOnTriangle(centre, a, b, c);
         const Vec3 gap = centre - closest.point;
         const Real dist2 = gap.squaredNorm();

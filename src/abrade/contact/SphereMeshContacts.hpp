@@ -48,6 +48,16 @@ struct MeshContact {
     std::int32_t featureIndex;
 };
 
+/// True when the sphere (centre, radius) lies farther than its radius from the plane of the
+/// triangle (a, b, c) and so cannot touch it (the distance to the plane is a lower bound of the
+/// distance to the triangle): a cross and a dot product where closestPointOnTriangle costs
+/// several of each and branches. Conservative, so that every triangle it rejects the closest
+/// point would also find out of reach: the plane distance must exceed the radius by a
+/// millionth of (radius + |centre − a|₁), far above the roundoff of the normal (ε over the
+/// sine of the angle at a), and a sliver (that sine below 1e-4) is never rejected.
+bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
+                               const Vec3& c);
+
 /// Appends to `out` the contacts of one sphere (centre m, radius m) with one mesh, looking only
 /// at `candidateTriangles`, which must include every triangle closer to the centre than
 /// `radius` (a superset is fine, repeats too). `topology` must have been built from `mesh`'s

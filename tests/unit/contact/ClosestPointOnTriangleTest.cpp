@@ -1,6 +1,7 @@
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 
 #include "MeshFixtures.hpp"
+#include "abrade/contact/SphereMeshContacts.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
 
 #include <algorithm>
@@ -199,6 +200,52 @@ TEST(ClosestPointOnTriangle, DegenerateTrianglesFallBackToTheirEdges) {
     const Vec3 s(1, 1e-12, 0);
     const TriangleClosestPoint sl = closestPointOnTriangle(Vec3(0.3, 0, 5), a, c, s);
     EXPECT_LT((sl.point - Vec3(0.3, 0, 0)).norm(), 1e-12);
+}
+
+// The cheap plane test of the sphere–mesh narrow phase may reject a triangle only when the
+// closest point finds it out of reach too (sphereMeshContacts drops it either way), and it
+// must reject the clear cases or it saves nothing. Spheres whose radius is the plane distance
+// of their centre times 1 ± 1e-12 ... 1 ± 1e-2, over the six shapes (slivers included), with
+// the centre above the face, beside an edge or beyond a corner.
+TEST(SphereBeyondTrianglePlane, RejectsOnlyTrianglesTheClosestPointFindsOutOfReach) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<Real> u(-1, 1);
+    constexpr std::array<Real, 5> kRelative{1e-12, 1e-9, 1e-6, 1e-4, 1e-2};
+    int rejected = 0, clear = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const int shape = trial % 6;
+        const Triangle tri = randomTriangle(rng, shape);
+        const Vec3 n = triangleCross(tri.a, tri.b, tri.c).normalized();
+        // A point of the triangle's plane around it (barycentric weights in [-0.5, 1.5]),
+        // lifted off the plane.
+        const Real wa = 0.5 + u(rng), wb = 0.5 + u(rng);
+        const Vec3 inPlane = wa * tri.a + wb * tri.b + (1 - wa - wb) * tri.c;
+        const Real height = 0.01 + 0.2 * std::abs(u(rng));
+        const Vec3 centre = inPlane + (u(rng) < 0 ? -height : height) * n;
+        const Real planeDistance = std::abs(n.dot(centre - tri.a));
+        for (const Real relative : kRelative)
+            for (const Real sign : {-1.0, 1.0}) {
+                const Real radius = planeDistance * (1 + sign * relative);
+                const TriangleClosestPoint cp = closestPointOnTriangle(centre, tri.a, tri.b, tri.c);
+                const bool reject = sphereBeyondTrianglePlane(centre, radius, tri.a, tri.b, tri.c);
+                if (reject) {
+                    ++rejected;
+                    EXPECT_GE((centre - cp.point).squaredNorm(), radius * radius)
+                        << "trial " << trial << " shape " << shape << " relative " << relative;
+                }
+                // Clear of the plane by far more than the test's margin (a millionth of the
+                // distances, here at most about 1e-5 m against 1e-4 m) on a generic triangle
+                // that is no sliver: the test must reject.
+                const Vec3 ab = tri.b - tri.a, ac = tri.c - tri.a;
+                const bool wellShaped = ab.cross(ac).norm() > 0.01 * ab.norm() * ac.norm();
+                if (shape == 0 && wellShaped && sign < 0 && relative == 1e-2) {
+                    ++clear;
+                    EXPECT_TRUE(reject) << "trial " << trial;
+                }
+            }
+    }
+    EXPECT_GT(clear, 2000);
+    EXPECT_GT(rejected, clear);
 }
 
 } // namespace
