@@ -127,7 +127,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     const ShearGauge gauge(cell, pressure, wear, state, sim.bodyDensity(0));
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
-    const std::int64_t firstStep = sim.stepCount();
+    const std::int64_t firstStep = sim.stepCount(), firstBuild = sim.buildCount();
     const Real firstStrain = gauge.axialStrain(sim);
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
@@ -215,14 +215,14 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         maybeMeasure(true, "end");
         state.part = kDone;
         // The cost of the test, for the benchmark figures (docs/paper-run.md): a resumed test
-        // counts only the steps and wall time of this process.
+        // counts only the steps, contact-list builds and wall time of this process.
         const Real wall = std::chrono::duration<Real>(Clock::now() - wallStart).count();
         const std::int64_t steps = sim.stepCount() - firstStep;
         outputs.progress(fmt::format(
             "[{}] done: axial strain {:.3f}% after {:.4f} s simulated, this process {} steps "
-            "in {:.1f} min, {:.3f} ms per step",
-            test.name, 100 * gauge.axialStrain(sim), sim.time() - state.startTime, steps, wall / 60,
-            steps > 0 ? 1e3 * wall / Real(steps) : 0));
+            "({} contact-list builds) in {:.1f} min, {:.3f} ms per step",
+            test.name, 100 * gauge.axialStrain(sim), sim.time() - state.startTime, steps,
+            sim.buildCount() - firstBuild, wall / 60, steps > 0 ? 1e3 * wall / Real(steps) : 0));
     }
     setCellMotion(sim, cell, 0, {});
 }
