@@ -27,13 +27,13 @@ void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
 
 } // namespace
 
-Real Simulation::maxDisplacementSinceBuild() const {
+std::pair<Real, Real> Simulation::largestDisplacementsSinceBuild() const {
     const BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
     // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
     // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
-    // The largest square is taken, so a lone sphere needs no square root.
-    const Real largest2 = parallelMax(m_settings.threads, n, [&](std::int64_t i) {
+    // The largest squares are taken, so a lone sphere needs no square root.
+    const LargestTwo largest2 = parallelLargestTwo(m_settings.threads, n, [&](std::int64_t i) {
         const Vec3 moved = b.position[i] - b.positionAtBuild[i];
         if (b.isLoneSphere[i]) return moved.squaredNorm();
         const Real d = moved.norm() +
@@ -41,18 +41,20 @@ Real Simulation::maxDisplacementSinceBuild() const {
                            (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
         return d * d;
     });
-    return std::sqrt(largest2);
+    return {std::sqrt(largest2.first), std::sqrt(largest2.second)};
 }
 
 void Simulation::rebuildContactsIfNeeded() {
-    const Real spheres = maxDisplacementSinceBuild();
+    const auto [largest, second] = largestDisplacementsSinceBuild();
     Real walls = 0;
     for (const PlaneWall& p : m_planes)
         walls = std::max(walls, p.travelSinceBuild);
     walls = std::max(walls, maxMeshDisplacementSinceBuild());
-    // Two spheres close their gap by at most 2·max; a sphere and a wall by max + travel.
-    // (NaN positions compare false here; the fault check of the run reports them.)
-    if (2 * spheres > m_settings.skin || spheres + walls > m_settings.skin) buildContacts();
+    // Two spheres of different bodies close their gap by at most the sum of the two largest
+    // body displacements (not twice the largest: a loose stone rattling at the platens'
+    // corner would otherwise force a build twice as often); a sphere and a wall by the
+    // largest + travel. (NaN positions compare false here; the fault check reports them.)
+    if (largest + second > m_settings.skin || largest + walls > m_settings.skin) buildContacts();
 }
 
 void Simulation::buildContacts() {

@@ -30,19 +30,42 @@ void parallelFor(int threads, std::int64_t n, Body&& body,
         body(i);
 }
 
-/// The largest value(i) over i in [0, n) (0 when n == 0), like parallelFor. Max is exact,
-/// so the result does not depend on the number of threads.
-template <class Value> Real parallelMax(int threads, std::int64_t n, Value&& value) {
-    Real largest = 0;
+/// The two largest of a set of values, a repeated value counted twice (0 for the missing).
+struct LargestTwo {
+    Real first = 0, second = 0;
+    void add(Real v) {
+        if (v > first) {
+            second = first;
+            first = v;
+        } else if (v > second) {
+            second = v;
+        }
+    }
+};
+
+/// The two largest value(i) over i in [0, n), like parallelFor. Each thread keeps its own two
+/// and their union holds the overall two, so the result does not depend on the number of
+/// threads.
+template <class Value> LargestTwo parallelLargestTwo(int threads, std::int64_t n, Value&& value) {
+    LargestTwo top;
     if (threads == 1 || n < kSerialBelow) {
         for (std::int64_t i = 0; i < n; ++i)
-            largest = std::max(largest, value(i));
-        return largest;
+            top.add(value(i));
+        return top;
     }
-#pragma omp parallel for schedule(static) reduction(max : largest) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i)
-        largest = std::max(largest, value(i));
-    return largest;
+#pragma omp parallel num_threads(threads)
+    {
+        LargestTwo mine;
+#pragma omp for schedule(static)
+        for (std::int64_t i = 0; i < n; ++i)
+            mine.add(value(i));
+#pragma omp critical
+        {
+            top.add(mine.first);
+            top.add(mine.second);
+        }
+    }
+    return top;
 }
 
 } // namespace abrade

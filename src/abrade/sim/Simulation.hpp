@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace abrade {
@@ -183,7 +184,9 @@ private:
     void buildContacts();
     /// From the candidate keys: the reduction layout and the active body lists.
     void indexContacts();
-    Real maxDisplacementSinceBuild() const;
+    /// The largest and the second largest displacement of a body's members since the last
+    /// build, m (docs/engine.md, "Verlet skin").
+    std::pair<Real, Real> largestDisplacementsSinceBuild() const;
     void updateTimeStep();
     // Mesh walls (sim/MeshWallStage.cpp).
     void buildMeshContacts();

@@ -51,6 +51,32 @@ TEST(VerletSkin, SetSkinRejectsBadValuesAndWidensTheCandidateList) {
     EXPECT_EQ(sim.sphereContacts().size(), 1u);
 }
 
+// Three lone spheres far apart, of which `movers` move at 1 m/s (1 µm a step) against a 1 mm
+// skin: the builds of 10 000 steps after the first.
+std::int64_t buildsWithMovers(int movers) {
+    Simulation sim(fixedSkinAndStep(1e-3, 1e-6));
+    const MaterialId m = sim.addMaterial(granite());
+    for (int i = 0; i < 3; ++i) {
+        const BodyId b = sim.addSphere(Vec3(i * 1.0, 0, 0), 0.01, m);
+        if (i < movers) sim.setMotion(b, Motion::Prescribed, Vec3(0, 1, 0));
+    }
+    sim.step();
+    const std::int64_t first = sim.buildCount();
+    sim.run(10000);
+    return sim.buildCount() - first;
+}
+
+// Two spheres of different bodies close their gap by at most the sum of their moves: one loose
+// body moving alone needs a build only after a whole skin (10 mm in all: 9 or 10 builds), not
+// after half of one; two moving together, after half a skin each (19 or 20).
+TEST(VerletSkin, ABuildComesWhenTheTwoLargestMovesSumToTheSkin) {
+    const std::int64_t one = buildsWithMovers(1), two = buildsWithMovers(2);
+    EXPECT_GE(one, 9);
+    EXPECT_LE(one, 10);
+    EXPECT_GE(two, 19);
+    EXPECT_LE(two, 20);
+}
+
 // A spinning three-sphere clump whose bottom member alone is near the floor: only that member
 // is placed during the steps; reading the spheres places the other two where the body is.
 TEST(ContactMembers, MembersOutsideEveryContactArePlacedWhenTheSpheresAreRead) {
