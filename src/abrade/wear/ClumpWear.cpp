@@ -83,8 +83,14 @@ void ClumpWear::afterStep(Simulation& sim) {
     if (!active()) return;
     if (m_settings.abradeWalls) gatherWallWork(sim);
     if (sim.stepCount() % m_settings.interval != 0) return;
-    const std::int64_t realise = m_settings.realiseInterval;
-    wearPass(sim, realise > 0 && sim.stepCount() % realise == 0);
+    wearPass(sim, false);
+}
+
+bool ClumpWear::realisesAt(BodyId body, std::int64_t step) const {
+    const std::int64_t every = m_settings.realiseInterval;
+    if (every <= 0) return false;
+    const std::int64_t passes = every / m_settings.interval;
+    return (step / m_settings.interval + std::int64_t(body)) % passes == 0;
 }
 
 void ClumpWear::flush(Simulation& sim) {
@@ -201,12 +207,15 @@ void ClumpWear::wearPass(Simulation& sim, bool everything) {
     const BodyStore& b = sim.bodies();
     const SphereStore& spheres = sim.spheres();
     std::vector<BodyId> due;
+    std::vector<std::uint8_t> realiseAll; // per due body: everything pending goes now
     for (std::size_t i = 0; i < b.size(); ++i) {
+        const bool all = everything || realisesAt(BodyId(i), sim.stepCount());
         const std::size_t first = std::size_t(b.firstSphere[i]);
         for (std::size_t s = first; s < first + std::size_t(b.sphereCount[i]); ++s) {
             const Real r = spheres.geometry[s].radius;
-            if ((r == 0 && m_pending[s] > 0) || isDue(m_pending[s], r, everything)) {
+            if ((r == 0 && m_pending[s] > 0) || isDue(m_pending[s], r, all)) {
                 due.push_back(BodyId(i));
+                realiseAll.push_back(all ? 1 : 0);
                 break;
             }
         }
@@ -218,7 +227,7 @@ void ClumpWear::wearPass(Simulation& sim, bool everything) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(sim.settings().threads)
     for (std::size_t i = 0; i < due.size(); ++i) {
         try {
-            changes[i] = wearBody(sim, spheres, due[i], everything);
+            changes[i] = wearBody(sim, spheres, due[i], realiseAll[i] != 0);
         } catch (...) {
             errors[i] = std::current_exception();
         }

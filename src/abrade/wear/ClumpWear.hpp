@@ -24,8 +24,11 @@ struct WearSettings {
     Real batchFraction = 0.001;
     /// Steps between two wear passes (each consumes the work done since the last), >= 1.
     int interval = 100;
-    /// Every this many steps a pass realises all pending volume, however small, so that no
-    /// sphere lags its wear for long; 0: only flush() does. >= 0, a multiple of interval.
+    /// Every this many steps each body realises all its pending volume, however small, so
+    /// that no sphere lags its wear for long, at a pass of its own (body id modulo the passes
+    /// in the interval): realised at one step for all, the residuals of every sphere receded
+    /// together and q/p′ of a paper-scale test dropped by up to 40% (docs/wear.md). 0: only
+    /// flush() realises everything. >= 0, a multiple of interval.
     std::int64_t realiseInterval = 100000;
     /// Whether contacts with platens and membrane abrade the particle too (each gives the
     /// sphere its half of k·μ·F_n·S; the wall itself never wears). Off by default, as in the
@@ -66,8 +69,9 @@ public:
 
     /// Called after each step: gathers wall work when walls abrade, and every
     /// settings.interval steps runs a wear pass (consumes the contacts' frictional work,
-    /// recedes the spheres whose pending volume passed the threshold — all of them every
-    /// settings.realiseInterval steps —, reshapes their bodies).
+    /// recedes the spheres whose pending volume passed the threshold — all of a body's once
+    /// every settings.realiseInterval steps, at its own pass (realisesAt) —, reshapes their
+    /// bodies).
     void afterStep(Simulation& sim);
     /// Runs a wear pass that realises every pending volume, whatever its size.
     void flush(Simulation& sim);
@@ -102,6 +106,8 @@ private:
     struct BodyChange;
 
     void wearPass(Simulation& sim, bool everything);
+    /// Whether body `body` realises all its pending volume at the pass of step `step`.
+    bool realisesAt(BodyId body, std::int64_t step) const;
     void gatherWallWork(const Simulation& sim);
     /// Realises the due pending volumes of one body (members in its current frame).
     BodyChange wearBody(const Simulation& sim, const SphereStore& spheres, BodyId body,

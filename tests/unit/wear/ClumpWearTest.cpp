@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -288,28 +290,38 @@ TEST(ClumpWear, ResultsDoNotDependOnThreadsAndResumeBitForBit) {
     EXPECT_EQ(wearResumed.totals().pending, wearOne.totals().pending);
 }
 
-TEST(ClumpWear, EveryRealiseIntervalNothingIsLeftPending) {
+// With a batch that is never due on its own, a body recedes only when it realises everything:
+// once every realise interval (10 passes of 100 steps), at a pass of its own, body b at the
+// passes p with (p + b) % 10 == 0, so the two bodies of the pair never at the same step. At
+// the end a flush leaves nothing pending.
+TEST(ClumpWear, EachBodyRealisesEverythingOnceAnIntervalAtItsOwnPass) {
     SlidingPair pair;
     WearSettings settings;
     settings.coefficient = 1e-7;
     settings.batchFraction = 1; // never due on its own
     settings.realiseInterval = 1000;
     ClumpWear wear(pair.sim, settings);
-    std::int64_t realised = 0;
+    std::array<std::int64_t, 2> realisations{0, 0}, events{0, 0};
     for (int i = 0; i < 3000; ++i) {
         pair.drive();
         pair.sim.step();
         wear.afterStep(pair.sim);
-        const WearTotals t = wear.totals();
-        if (pair.sim.stepCount() % 1000 == 0 && t.requested > 0) {
-            EXPECT_EQ(t.pending, 0) << pair.sim.stepCount();
-            EXPECT_GT(t.events, realised);
-            realised = t.events;
-        } else if (pair.sim.stepCount() % 1000 == 999) {
-            EXPECT_GT(t.pending, 0) << pair.sim.stepCount();
+        const std::int64_t step = pair.sim.stepCount();
+        for (std::size_t b = 0; b < 2; ++b) {
+            const bool ownPass = step % 100 == 0 && (step / 100 + std::int64_t(b)) % 10 == 0;
+            const std::int64_t now = wear.events(BodyId(b));
+            if (now != events[b]) {
+                EXPECT_TRUE(ownPass) << "body " << b << " receded at step " << step;
+                ++realisations[b];
+            }
+            events[b] = now;
         }
     }
-    EXPECT_GE(realised, 2);
+    EXPECT_GE(realisations[0], 2);
+    EXPECT_GE(realisations[1], 2);
+    EXPECT_GT(wear.totals().pending, 0);
+    wear.flush(pair.sim);
+    EXPECT_EQ(wear.totals().pending, 0);
 }
 
 TEST(ClumpWear, RejectsBadSettings) {
