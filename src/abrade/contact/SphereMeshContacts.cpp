@@ -89,11 +89,13 @@ bool preferred(const MeshContact& x, const MeshContact& y) {
 
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
                                const Vec3& c) {
-    const Vec3 ab = b - a, ac = c - a, offset = centre - a;
-    const Vec3 n = ab.cross(ac);
+    const Vec3 n = triangleCross(a, b, c), offset = centre - a;
     const Real n2 = n.squaredNorm();
-    // A sliver: its normal carries a roundoff of ε / sine, so its plane is not trusted.
-    if (n2 < 1e-8 * ab.squaredNorm() * ac.squaredNorm()) return false;
+    // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
+    // is at least |n| / (longest edge)², so its plane is not trusted.
+    const Real longest2 =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (n2 < 1e-8 * longest2 * longest2) return false;
     const Real height = n.dot(offset);
     const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
     return height * height > reach * reach * n2;

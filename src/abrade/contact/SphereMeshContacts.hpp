@@ -53,8 +53,9 @@ struct MeshContact {
 /// distance to the triangle): a cross and a dot product where closestPointOnTriangle costs
 /// several of each and branches. Conservative, so that every triangle it rejects the closest
 /// point would also find out of reach: the plane distance must exceed the radius by a
-/// millionth of (radius + |centre − a|₁), far above the roundoff of the normal (ε over the
-/// sine of the angle at a), and a sliver (that sine below 1e-4) is never rejected.
+/// millionth of (radius + |centre − a|₁), far above the roundoff of the normal (triangleCross:
+/// ε over the sine of the largest angle), and a sliver (twice its area below 1e-4 of its
+/// longest edge squared) is never rejected.
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
                                const Vec3& c);
 

@@ -207,15 +207,14 @@ void ClumpWear::wearPass(Simulation& sim, bool everything) {
     const BodyStore& b = sim.bodies();
     const SphereStore& spheres = sim.spheres();
     std::vector<BodyId> due;
-    std::vector<std::uint8_t> realiseAll; // per due body: everything pending goes now
+    const std::int64_t step = sim.stepCount();
     for (std::size_t i = 0; i < b.size(); ++i) {
-        const bool all = everything || realisesAt(BodyId(i), sim.stepCount());
+        const bool all = everything || realisesAt(BodyId(i), step);
         const std::size_t first = std::size_t(b.firstSphere[i]);
         for (std::size_t s = first; s < first + std::size_t(b.sphereCount[i]); ++s) {
             const Real r = spheres.geometry[s].radius;
             if ((r == 0 && m_pending[s] > 0) || isDue(m_pending[s], r, all)) {
                 due.push_back(BodyId(i));
-                realiseAll.push_back(all ? 1 : 0);
                 break;
             }
         }
@@ -227,7 +226,7 @@ void ClumpWear::wearPass(Simulation& sim, bool everything) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(sim.settings().threads)
     for (std::size_t i = 0; i < due.size(); ++i) {
         try {
-            changes[i] = wearBody(sim, spheres, due[i], realiseAll[i] != 0);
+            changes[i] = wearBody(sim, spheres, due[i], everything || realisesAt(due[i], step));
         } catch (...) {
             errors[i] = std::current_exception();
         }

@@ -223,10 +223,12 @@ TEST(SphereBeyondTrianglePlane, RejectsOnlyTrianglesTheClosestPointFindsOutOfRea
         const Real height = 0.01 + 0.2 * std::abs(u(rng));
         const Vec3 centre = inPlane + (u(rng) < 0 ? -height : height) * n;
         const Real planeDistance = std::abs(n.dot(centre - tri.a));
+        const TriangleClosestPoint cp = closestPointOnTriangle(centre, tri.a, tri.b, tri.c);
+        const Vec3 ab = tri.b - tri.a, ac = tri.c - tri.a;
+        const bool wellShaped = ab.cross(ac).norm() > 0.01 * ab.norm() * ac.norm();
         for (const Real relative : kRelative)
             for (const Real sign : {-1.0, 1.0}) {
                 const Real radius = planeDistance * (1 + sign * relative);
-                const TriangleClosestPoint cp = closestPointOnTriangle(centre, tri.a, tri.b, tri.c);
                 const bool reject = sphereBeyondTrianglePlane(centre, radius, tri.a, tri.b, tri.c);
                 if (reject) {
                     ++rejected;
@@ -236,8 +238,6 @@ TEST(SphereBeyondTrianglePlane, RejectsOnlyTrianglesTheClosestPointFindsOutOfRea
                 // Clear of the plane by far more than the test's margin (a millionth of the
                 // distances, here at most about 1e-5 m against 1e-4 m) on a generic triangle
                 // that is no sliver: the test must reject.
-                const Vec3 ab = tri.b - tri.a, ac = tri.c - tri.a;
-                const bool wellShaped = ab.cross(ac).norm() > 0.01 * ab.norm() * ac.norm();
                 if (shape == 0 && wellShaped && sign < 0 && relative == 1e-2) {
                     ++clear;
                     EXPECT_TRUE(reject) << "trial " << trial;

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <array>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -292,7 +291,8 @@ TEST(ClumpWear, ResultsDoNotDependOnThreadsAndResumeBitForBit) {
 
 // With a batch that is never due on its own, a body recedes only when it realises everything:
 // once every realise interval (10 passes of 100 steps), at a pass of its own, body b at the
-// passes p with (p + b) % 10 == 0, so the two bodies of the pair never at the same step. At
+// passes p with (p + b) % 10 == 0 and at every one of them, so the two bodies of the pair
+// never at the same step. At
 // the end a flush leaves nothing pending.
 TEST(ClumpWear, EachBodyRealisesEverythingOnceAnIntervalAtItsOwnPass) {
     SlidingPair pair;
@@ -310,15 +310,14 @@ TEST(ClumpWear, EachBodyRealisesEverythingOnceAnIntervalAtItsOwnPass) {
         for (std::size_t b = 0; b < 2; ++b) {
             const bool ownPass = step % 100 == 0 && (step / 100 + std::int64_t(b)) % 10 == 0;
             const std::int64_t now = wear.events(BodyId(b));
-            if (now != events[b]) {
-                EXPECT_TRUE(ownPass) << "body " << b << " receded at step " << step;
-                ++realisations[b];
-            }
+            // It recedes at its own passes, every one of them, and at no other step.
+            EXPECT_EQ(now != events[b], ownPass) << "body " << b << " at step " << step;
+            realisations[b] += now != events[b];
             events[b] = now;
         }
     }
-    EXPECT_GE(realisations[0], 2);
-    EXPECT_GE(realisations[1], 2);
+    EXPECT_EQ(realisations[0], 3);
+    EXPECT_EQ(realisations[1], 3);
     EXPECT_GT(wear.totals().pending, 0);
     wear.flush(pair.sim);
     EXPECT_EQ(wear.totals().pending, 0);
