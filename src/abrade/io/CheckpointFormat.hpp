@@ -24,7 +24,7 @@ static_assert(std::numeric_limits<Real>::is_iec559 && sizeof(Real) == 8,
 inline constexpr std::array<char, 8> kCheckpointMagic = {'A', 'B', 'R', 'A', 'D', 'E', 'C', 'K'};
 /// The format version written, and the only one read. Bump it whenever the container or
 /// what any section holds changes (a reader refuses other versions).
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 /// Header: magic (8), version u32, section count u32, file size u64.
 inline constexpr std::size_t kCheckpointHeaderBytes = 24;
 /// Offset of the version in the header.

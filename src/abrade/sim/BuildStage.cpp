@@ -33,10 +33,11 @@ std::pair<Real, Real> Simulation::largestDisplacementsSinceBuild() const {
     // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
     // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
     // The largest squares are taken, so a lone sphere needs no square root.
+    // A member reshaped by wear adds its own move (BodyStore::reshapeSinceBuild).
     const LargestTwo largest2 = parallelLargestTwo(m_settings.threads, n, [&](std::int64_t i) {
         const Vec3 moved = b.position[i] - b.positionAtBuild[i];
-        if (b.isLoneSphere[i]) return moved.squaredNorm();
-        const Real d = moved.norm() +
+        if (b.isLoneSphere[i] && b.reshapeSinceBuild[i] == 0) return moved.squaredNorm();
+        const Real d = moved.norm() + b.reshapeSinceBuild[i] +
                        2 * b.memberReach[i] *
                            (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
         return d * d;
@@ -137,6 +138,7 @@ void Simulation::buildContacts() {
 
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;
+    std::fill(m_bodies.reshapeSinceBuild.begin(), m_bodies.reshapeSinceBuild.end(), Real(0));
     for (PlaneWall& p : m_planes)
         p.travelSinceBuild = 0;
     ++m_buildCount;

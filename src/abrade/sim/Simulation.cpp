@@ -117,6 +117,7 @@ BodyId Simulation::addBody(const BodyDescription& d) {
     b.boundingRadius.push_back(bound);
     b.positionAtBuild.push_back(d.position);
     b.orientationAtBuild.push_back(q);
+    b.reshapeSinceBuild.push_back(0);
     m_prepared = false;
     return id;
 }
@@ -254,7 +255,14 @@ Real Simulation::criticalTimeStep() const {
 }
 
 void Simulation::step() {
-    if (!m_prepared) prepare();
+    if (!m_prepared) {
+        prepare();
+    } else if (m_massesChanged) {
+        // Members reshaped by wear may have used up the skin: checked before the forces.
+        rebuildContactsIfNeeded();
+        if (!m_settings.fixedTimeStep) updateTimeStep();
+        m_massesChanged = false;
+    }
     computeContactForces();
     reduceForces();
     const bool bodiesFailed = integrateBodies();

@@ -100,7 +100,8 @@ public:
     /// and principal axes; the other members keep their world positions, the body keeps the
     /// velocity of its material points and its angular velocity (the worn dust takes its own
     /// momentum away), and its angular momentum follows from the new inertia. The contact
-    /// list is rebuilt before the next step; contact histories are kept. Throws
+    /// list is kept, the member's move counted against the skin (it is rebuilt before the
+    /// next step if a member merged); the time step is estimated again before the next step. Throws
     /// std::invalid_argument for a bad id, a wrong member count, a negative or non-finite
     /// radius, no member left, or a non-positive mass or inertia.
     void reshapeBody(BodyId body, std::span<const Sphere> members, const MassProperties& props);
@@ -246,6 +247,7 @@ private:
     std::int64_t m_stepCount = 0;
     std::int64_t m_buildCount = 0;
     bool m_prepared = false;
+    bool m_massesChanged = false; ///< reshaped bodies: the time step is estimated again
 };
 
 } // namespace abrade

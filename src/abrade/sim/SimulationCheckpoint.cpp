@@ -24,7 +24,7 @@ static_assert(sizeof(ForcePartitions::Accumulator) == 6 * sizeof(Real));
 // Tripwires for an incomplete checkpoint: a member added to one of these types changes its
 // size. Add the member to the field lists below (or say there why it is derived), extend
 // docs/checkpoint-format.md, bump kCheckpointVersion, then update the figure here.
-static_assert(sizeof(BodyStore) == 21 * sizeof(std::vector<Real>), "BodyStore changed");
+static_assert(sizeof(BodyStore) == 22 * sizeof(std::vector<Real>), "BodyStore changed");
 static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore changed");
 static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
 static_assert(sizeof(MeshContactList) == 8 * sizeof(std::vector<Real>), "MeshContactList changed");
@@ -34,7 +34,7 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1792, "Simulation changed");
+static_assert(sizeof(Simulation) == 1816, "Simulation changed");
 #endif
 
 namespace {
@@ -107,6 +107,7 @@ template <class A, class B> void bodyFields(A& a, B& b) {
     a(b.boundingRadius);
     a(b.positionAtBuild);
     a(b.orientationAtBuild);
+    a(b.reshapeSinceBuild);
 }
 
 template <class A, class S> void sphereFields(A& a, S& s) {
@@ -277,6 +278,7 @@ struct SimulationCheckpoint {
             a(sim.m_stepCount);
             a(sim.m_buildCount);
             a(sim.m_prepared);
+            a(sim.m_massesChanged);
             a(sim.m_spheresStale);
         });
     }

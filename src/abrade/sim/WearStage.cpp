@@ -44,8 +44,29 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
         !props.centroid.allFinite())
         throw std::invalid_argument("reshapeBody: a body needs a positive mass and inertia");
 
+    // The candidate lists stay valid while every member lies inside its sphere at the last
+    // build grown by the skin: a reshaped member's shift plus any growth of its radius counts
+    // against the skin like a displacement. A member merged into its parent (radius 0) must
+    // leave its contacts: the lists are rebuilt.
+    const SphereId first = b.firstSphere[body];
+    Real reshape = 0;
+    bool merged = false;
+    for (std::size_t k = 0; k < members.size(); ++k) {
+        const std::size_t s = std::size_t(first) + k;
+        const Real oldRadius = m_spheres.geometry[s].radius;
+        merged = merged || (members[k].radius == 0 && oldRadius > 0);
+        reshape = std::max(reshape, (members[k].centre - m_spheres.localPosition[s]).norm() +
+                                        std::max(Real(0), members[k].radius - oldRadius));
+    }
+    b.reshapeSinceBuild[body] += reshape;
+
     // The new body frame: origin at the new centroid, axes the new principal axes (columns
-    // of props.principalAxes, a proper rotation in the old body frame).
+    // of props.principalAxes, a proper rotation in the old body frame). The pose at the last
+    // build is carried into the new frame, so the skin test still measures each member's
+    // rigid travel since then.
+    b.positionAtBuild[body] += b.orientationAtBuild[body] * props.centroid;
+    b.orientationAtBuild[body] =
+        (b.orientationAtBuild[body] * Quat(props.principalAxes)).normalized();
     const Quat q = b.orientation[body];
     const Vec3 shift = q * props.centroid;
     const Quat newOrientation = (q * Quat(props.principalAxes)).normalized();
@@ -63,7 +84,6 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
 
     const Mat3 toNewFrame = props.principalAxes.transpose();
     Real reach = 0, bound = 0;
-    const SphereId first = b.firstSphere[body];
     for (std::size_t k = 0; k < members.size(); ++k) {
         const SphereId s = first + SphereId(k);
         const Vec3 local = toNewFrame * (members[k].centre - props.centroid);
@@ -76,9 +96,8 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
     b.memberReach[body] = reach;
     b.boundingRadius[body] = bound;
     placeMembers(body);
-    // New contacts of the moved member, and the time step of the new masses, come with the
-    // next step's preparation; histories are carried by key.
-    m_prepared = false;
+    m_massesChanged = true;
+    if (merged) m_prepared = false; // histories are carried by key
 }
 
 } // namespace abrade

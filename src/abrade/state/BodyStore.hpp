@@ -45,6 +45,10 @@ struct BodyStore {
     // Where the body was at the last contact-list build (Verlet skin test).
     std::vector<Vec3> positionAtBuild;
     std::vector<Quat> orientationAtBuild;
+    /// Bound on how far a member reshaped by wear has left its sphere at the last build (its
+    /// shift plus any growth of its radius), summed over the reshapes since, m: counted
+    /// against the skin like a displacement (docs/engine.md, "Verlet skin").
+    std::vector<Real> reshapeSinceBuild;
 
     /// Number of bodies.
     std::size_t size() const { return mass.size(); }

@@ -119,7 +119,7 @@ TEST(CheckpointFile, LayoutIsTheDocumentedOne) {
     const std::string bytes = test::readFileBytes(path);
     // Header (docs/checkpoint-format.md): magic, version, section count, file size.
     EXPECT_EQ(bytes.substr(0, 8), "ABRADECK");
-    EXPECT_EQ(test::littleEndianAt(bytes, 8, 4), 1u);
+    EXPECT_EQ(test::littleEndianAt(bytes, 8, 4), 2u);
     EXPECT_EQ(test::littleEndianAt(bytes, 12, 4), 3u);
     EXPECT_EQ(test::littleEndianAt(bytes, 16, 8), bytes.size());
     // The first section: name length, name, payload length, then its values.
@@ -189,10 +189,10 @@ TEST(CheckpointFile, RefusesMissingFileWrongMagicAndOtherVersions) {
     EXPECT_TRUE(contains(refusal(path, "ABRX"), "not an abrade checkpoint"));
 
     damaged = good;
-    test::putLittleEndian(damaged, 8, 2, 4);
+    test::putLittleEndian(damaged, 8, 1, 4);
     message = refusal(path, damaged);
-    EXPECT_TRUE(contains(message, "unsupported checkpoint version 2")) << message;
-    EXPECT_TRUE(contains(message, "supported: 1")) << message;
+    EXPECT_TRUE(contains(message, "unsupported checkpoint version 1")) << message;
+    EXPECT_TRUE(contains(message, "supported: 2")) << message;
 }
 
 TEST(CheckpointFile, RefusesATruncatedFileSayingWhere) {

@@ -1,6 +1,8 @@
-/// The Verlet skin (default and setSkin) and the contact members: the clump members that
+/// The Verlet skin (default, setSkin, the builds that displacements and wear reshapes call
+/// for) and the contact members: the clump members that
 /// are placed every step, the others being placed when the spheres are read.
 
+#include "abrade/shape/UnionMassProperties.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -75,6 +77,80 @@ TEST(VerletSkin, ABuildComesWhenTheTwoLargestMovesSumToTheSkin) {
     EXPECT_LE(one, 10);
     EXPECT_GE(two, 19);
     EXPECT_LE(two, 20);
+}
+
+// A fixed two-member clump and a fixed lone sphere 2 mm beyond member 1, against a 1 mm skin:
+// wear reshapes of the clump (members in its body frame, whose axes are the world's).
+struct ReshapeScene {
+    Simulation sim{fixedSkinAndStep(1e-3, 1e-7)};
+    std::vector<Sphere> members{Sphere{Vec3(0, 0, 0), 0.01}, Sphere{Vec3(0.012, 0, 0), 0.006}};
+    BodyId clump;
+    ReshapeScene() {
+        const MaterialId m = sim.addMaterial(granite());
+        BodyDescription d;
+        d.members = members;
+        d.mass = 0.01;
+        d.principalInertia = Vec3(2e-7, 3e-7, 4e-7);
+        d.material = m;
+        clump = sim.addBody(d);
+        sim.setMotion(clump, Motion::Fixed);
+        sim.setMotion(sim.addSphere(Vec3(0.012 + 0.006 + 0.002 + 0.005, 0, 0), 0.005, m),
+                      Motion::Fixed);
+        sim.step();
+    }
+    /// The clump's mass and inertia, in a frame of origin `centroid` with the same axes.
+    static MassProperties massProperties(const Vec3& centroid) {
+        MassProperties props{};
+        props.mass = 0.01;
+        props.centroid = centroid;
+        props.principalMoments = Vec3(2e-7, 3e-7, 4e-7);
+        props.principalAxes = Mat3::Identity();
+        return props;
+    }
+    /// Member 1 moved by dx along x, in a frame of origin `centroid` (same mass and inertia).
+    void reshape(Real dx, const Vec3& centroid = Vec3::Zero()) {
+        std::vector<Sphere> now;
+        const SphereStore& spheres = sim.spheres();
+        for (std::size_t s = 0; s < 2; ++s)
+            now.push_back(Sphere{spheres.localPosition[s], spheres.geometry[s].radius});
+        now[1].centre.x() += dx;
+        sim.reshapeBody(clump, now, massProperties(centroid));
+        sim.step();
+    }
+};
+
+// The list survives reshapes whose member moves stay within the skin, also when the body frame
+// moves further (its pose at the build moves with it); a reshape that carries a member beyond
+// the skin brings a build, and the contact it makes is in the list.
+TEST(VerletSkin, AWearReshapeKeepsTheListUntilItsMemberMovesUseUpTheSkin) {
+    ReshapeScene scene;
+    ASSERT_EQ(scene.sim.buildCount(), 1);
+    scene.reshape(0.0, Vec3(0, 0.003, 0.002)); // the frame moves 3.6 mm, no member does
+    scene.reshape(0.4e-3);
+    scene.reshape(0.4e-3);
+    EXPECT_EQ(scene.sim.buildCount(), 1);
+    EXPECT_EQ(scene.sim.sphereContacts().size(), 0u);
+    EXPECT_NEAR(scene.sim.spheres().geometry[1].position.x(), 0.0128, 1e-15);
+    scene.reshape(1.7e-3); // member 1 now overlaps the sphere by 0.5 mm
+    EXPECT_EQ(scene.sim.buildCount(), 2);
+    ASSERT_EQ(scene.sim.sphereContacts().size(), 1u);
+    EXPECT_NEAR(scene.sim.sphereContacts().output[0].overlap, 0.5e-3, 1e-12);
+    // Reshapes since a build count from it: two of 0.4 mm need no build.
+    scene.reshape(-0.4e-3);
+    scene.reshape(-0.4e-3);
+    EXPECT_EQ(scene.sim.buildCount(), 2);
+}
+
+// A member merged into its parent (radius 0) leaves its contacts at once.
+TEST(VerletSkin, AMemberMergedByWearLeavesTheListAtTheNextStep) {
+    ReshapeScene scene;
+    scene.reshape(2.5e-3);
+    ASSERT_EQ(scene.sim.sphereContacts().size(), 1u);
+    std::vector<Sphere> merged{scene.members[0], Sphere{Vec3(0, 0, 0), 0}};
+    scene.sim.reshapeBody(scene.clump, merged, ReshapeScene::massProperties(Vec3::Zero()));
+    scene.sim.step();
+    EXPECT_EQ(scene.sim.buildCount(), 3);
+    EXPECT_EQ(scene.sim.sphereContacts().size(), 0u);
 }
 
 // A spinning three-sphere clump whose bottom member alone is near the floor: only that member
