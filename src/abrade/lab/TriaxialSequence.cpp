@@ -21,9 +21,11 @@ int threadsOf(const RunConfig& run) {
 }
 
 /// Sets the Verlet skin of the isotropic stages and the tests (CellConfig::skin) at the start
-/// of one: the sample's was chosen for its deposition.
-void useStageSkin(Simulation& sim, const CellConfig& cell) {
-    sim.setSkin(cell.skin.value_or(kStageSkinOfMedianRadius * sim.medianSphereRadius()));
+/// of one: the sample's was chosen for its deposition. The safety factor of the time step is
+/// the file's, not the one the sample or the stage before was made with.
+void useStageSettings(Simulation& sim, const TriaxialExperimentConfig& config) {
+    sim.setSkin(config.cell.skin.value_or(kStageSkinOfMedianRadius * sim.medianSphereRadius()));
+    sim.setSafetyFactor(config.run.safetyFactor);
 }
 
 /// Writes particles.vtu and walls.vtu of a frame into `folder` (with `prefix` before the
@@ -191,7 +193,7 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                                config.output.checkpointInterval};
         const bool goesOn = i == first && continued;
         const IsotropicStageState start = goesOn ? *state.stage : IsotropicStageState{};
-        if (!goesOn) useStageSkin(sim, config.cell);
+        if (!goesOn) useStageSettings(sim, config);
         const IsotropicResult r =
             runStage(fmt::format("stage '{}'", stage.name),
                      (series.subfolder / stage.name).string(), state.sample, [&] {
@@ -223,9 +225,9 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
         loadWornSample(midway ? checkpoint : stageCheckpointPath(series, stage),
                        threadsOf(config.run), wearSettings(config.wear, series.coefficient));
     Simulation& sim = *state.sample.sim;
-    // From its stage's checkpoint: that stage set the skin already, but a checkpoint made
-    // before cell.skin changed (or before stages had a skin of their own) takes the file's.
-    if (!midway) useStageSkin(sim, config.cell);
+    // From its stage's checkpoint: that stage set the skin and the safety factor already, but
+    // a checkpoint made before the file changed them takes the file's.
+    if (!midway) useStageSettings(sim, config);
     const TriaxialCell& cell = state.sample.cell;
     const std::filesystem::path folder = series.folder / test.name;
     std::filesystem::create_directories(folder);

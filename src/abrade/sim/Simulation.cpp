@@ -68,6 +68,13 @@ void Simulation::setSkin(Real skin) {
     if (m_prepared) buildContacts();
 }
 
+void Simulation::setSafetyFactor(Real factor) {
+    if (!(factor > 0 && factor <= 1))
+        throw std::invalid_argument("safety factor must be in (0, 1]");
+    m_settings.safetyFactor = factor;
+    if (m_prepared && !m_settings.fixedTimeStep) updateTimeStep();
+}
+
 BodyId Simulation::addBody(const BodyDescription& d) {
     if (d.members.empty()) throw std::invalid_argument("a body needs at least one sphere");
     if (d.material < 0 || std::size_t(d.material) >= m_materials.size())

@@ -60,6 +60,10 @@ public:
     /// Sets the Verlet skin, m (SimulationSettings::skin), and rebuilds the contact list with it
     /// (the time step is kept). Throws std::invalid_argument unless skin > 0 and finite.
     void setSkin(Real skin);
+    /// Sets the fraction of the critical step used (SimulationSettings::safetyFactor) and, once
+    /// the first step has estimated it, takes the automatic step again with it. Throws
+    /// std::invalid_argument unless 0 < factor <= 1.
+    void setSafetyFactor(Real factor);
     /// The median radius of the spheres (those of radius > 0), m; 0 without any.
     Real medianSphereRadius() const;
     /// Adds a rigid body (a clump of member spheres) and returns its id.

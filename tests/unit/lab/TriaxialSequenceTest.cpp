@@ -1,6 +1,6 @@
 // The sequence on disk: its isotropic stages and tests run with the triaxial stages' Verlet
-// skin, not the one the sample was deposited with; a running checkpoint that is not its
-// stage's is refused, naming the file.
+// skin, not the one the sample was deposited with, and the file's safety factor; a running
+// checkpoint that is not its stage's is refused, naming the file.
 
 #include "abrade/lab/TriaxialSequence.hpp"
 
@@ -30,9 +30,11 @@ TriaxialExperimentConfig oneStageSampleOnDisk(const std::filesystem::path& out) 
     return config;
 }
 
-TEST(TriaxialSequence, TheStagesRunWithTheStageSkin) {
+TEST(TriaxialSequence, TheStagesRunWithTheStageSkinAndTheFilesSafetyFactor) {
     const std::filesystem::path out = freshFolder("sequence-skin");
-    const TriaxialExperimentConfig config = oneStageSampleOnDisk(out);
+    TriaxialExperimentConfig config = oneStageSampleOnDisk(out);
+    ASSERT_EQ(config.run.safetyFactor, 0.2);
+    config.run.safetyFactor = 0.3; // the file changed after the sample was made
     const PreparedSample sample = loadSampleCheckpoint(sampleCheckpointPath(out), 1);
     const Real median = sample.sim->medianSphereRadius();
     // The deposition's default skin: a tenth of the median radius.
@@ -43,6 +45,8 @@ TEST(TriaxialSequence, TheStagesRunWithTheStageSkin) {
     const PreparedSample stage =
         loadSampleCheckpoint(stageCheckpointPath(series, config.stages[0]), 1);
     EXPECT_EQ(stage.sim->settings().skin, kStageSkinOfMedianRadius * median);
+    EXPECT_EQ(sample.sim->settings().safetyFactor, 0.2);
+    EXPECT_EQ(stage.sim->settings().safetyFactor, 0.3);
     EXPECT_FALSE(std::filesystem::exists(runningStageCheckpointPath(series, config.stages[0])));
 }
 
