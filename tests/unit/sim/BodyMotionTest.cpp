@@ -66,18 +66,12 @@ TEST(TimeStep, AutomaticStepIsTheSafetyFactorOfTheRayleighStepWithoutContacts) {
     const MaterialId m = sim.addMaterial(granite());
     sim.addSphere(Vec3(0, 0, 0), 0.004, m);
     sim.addSphere(Vec3(1, 0, 0), 0.006, m);
-    EXPECT_DOUBLE_EQ(sim.timeStep(), 0.2 * rayleighTimeStep(0.004, 28e9, 0.25, 2650));
-}
-
-TEST(TimeStep, ANewSafetyFactorTakesTheStepAgain) {
-    SimulationSettings s;
-    s.safetyFactor = 0.2;
-    Simulation sim(s);
-    const MaterialId m = sim.addMaterial(granite());
-    sim.addSphere(Vec3(0, 0, 0), 0.004, m);
+    const Real rayleigh = rayleighTimeStep(0.004, 28e9, 0.25, 2650);
+    EXPECT_DOUBLE_EQ(sim.timeStep(), 0.2 * rayleigh);
+    // A new factor takes the step again at once.
     sim.step();
     sim.setSafetyFactor(0.3);
-    EXPECT_DOUBLE_EQ(sim.currentTimeStep(), 0.3 * rayleighTimeStep(0.004, 28e9, 0.25, 2650));
+    EXPECT_DOUBLE_EQ(sim.currentTimeStep(), 0.3 * rayleigh);
     EXPECT_THROW(sim.setSafetyFactor(0), std::invalid_argument);
     EXPECT_THROW(sim.setSafetyFactor(1.5), std::invalid_argument);
     EXPECT_THROW(sim.setSafetyFactor(std::nan("")), std::invalid_argument);
