@@ -71,6 +71,8 @@ void Simulation::setSkin(Real skin) {
 void Simulation::setSafetyFactor(Real factor) {
     if (!(factor > 0 && factor <= 1))
         throw std::invalid_argument("safety factor must be in (0, 1]");
+    // The same factor changes nothing: a state restored from a checkpoint keeps its step.
+    if (factor == m_settings.safetyFactor) return;
     m_settings.safetyFactor = factor;
     if (m_prepared && !m_settings.fixedTimeStep) updateTimeStep();
 }

@@ -61,7 +61,8 @@ public:
     /// (the time step is kept). Throws std::invalid_argument unless skin > 0 and finite.
     void setSkin(Real skin);
     /// Sets the fraction of the critical step used (SimulationSettings::safetyFactor) and, once
-    /// the first step has estimated it, takes the automatic step again with it. Throws
+    /// the first step has estimated it, takes the automatic step again with a new one (the
+    /// factor in use changes nothing, so a restored state keeps its step). Throws
     /// std::invalid_argument unless 0 < factor <= 1.
     void setSafetyFactor(Real factor);
     /// The median radius of the spheres (those of radius > 0), m; 0 without any.

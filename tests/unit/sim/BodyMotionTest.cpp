@@ -105,5 +105,25 @@ TEST(TimeStep, AutomaticStepShrinksWhenContactsStiffen) {
     EXPECT_NEAR(sim.timeStep() / (0.2 * std::min(translational, rotational)), 1.0, 0.01);
 }
 
+// Setting the factor in use keeps the step even when a new estimate would differ (a state
+// restored from a checkpoint goes on with the step it had).
+TEST(TimeStep, TheFactorInUseKeepsTheStep) {
+    SimulationSettings s;
+    s.safetyFactor = 0.2;
+    s.timeStepRecheckInterval = 1000000;
+    Simulation sim(s);
+    const MaterialId m = sim.addMaterial(granite());
+    sim.addPlane(Vec3::Zero(), Vec3(0, 0, 1), m);
+    const Real r = 0.01;
+    sim.addSphere(Vec3(0, 0, r - 1e-3), r, m);
+    sim.step(); // estimated before the first contact force: the Rayleigh step
+    const Real step = sim.currentTimeStep();
+    ASSERT_LT(1.5 * 0.2 * sim.criticalTimeStep(), step); // the contact would shorten it
+    sim.setSafetyFactor(0.2);
+    EXPECT_EQ(sim.currentTimeStep(), step);
+    sim.setSafetyFactor(0.3);
+    EXPECT_DOUBLE_EQ(sim.currentTimeStep(), 0.3 * sim.criticalTimeStep());
+}
+
 } // namespace
 } // namespace abrade
