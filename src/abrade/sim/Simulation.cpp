@@ -266,11 +266,10 @@ Real Simulation::criticalTimeStep() const {
 void Simulation::step() {
     if (!m_prepared) {
         prepare();
-    } else if (m_massesChanged) {
+    } else if (m_bodiesReshaped) {
         // Members reshaped by wear may have used up the skin: checked before the forces.
         rebuildContactsIfNeeded();
-        if (!m_settings.fixedTimeStep) updateTimeStep();
-        m_massesChanged = false;
+        m_bodiesReshaped = false;
     }
     computeContactForces();
     reduceForces();

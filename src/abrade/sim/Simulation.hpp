@@ -106,9 +106,10 @@ public:
     /// velocity of its material points and its angular velocity (the worn dust takes its own
     /// momentum away), and its angular momentum follows from the new inertia. The contact
     /// list is kept, the member's move counted against the skin (it is rebuilt before the
-    /// next step if a member merged); the time step is estimated again before the next step. Throws
-    /// std::invalid_argument for a bad id, a wrong member count, a negative or non-finite
-    /// radius, no member left, or a non-positive mass or inertia.
+    /// next forces if that uses the skin up or a member merged); the new mass enters the time
+    /// step at its next periodic estimate. Throws std::invalid_argument for a bad id, a wrong
+    /// member count, a negative or non-finite radius, no member left, or a non-positive mass or
+    /// inertia.
     void reshapeBody(BodyId body, std::span<const Sphere> members, const MassProperties& props);
 
     /// Advances the state by one time step.
@@ -252,7 +253,7 @@ private:
     std::int64_t m_stepCount = 0;
     std::int64_t m_buildCount = 0;
     bool m_prepared = false;
-    bool m_massesChanged = false; ///< reshaped bodies: the time step is estimated again
+    bool m_bodiesReshaped = false; ///< by wear since the last step: the skin is checked first
 };
 
 } // namespace abrade

@@ -278,7 +278,7 @@ struct SimulationCheckpoint {
             a(sim.m_stepCount);
             a(sim.m_buildCount);
             a(sim.m_prepared);
-            a(sim.m_massesChanged);
+            a(sim.m_bodiesReshaped);
             a(sim.m_spheresStale);
         });
     }

@@ -64,16 +64,18 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
     // of props.principalAxes, a proper rotation in the old body frame). The pose at the last
     // build is carried into the new frame, so the skin test still measures each member's
     // rigid travel since then.
-    b.positionAtBuild[body] += b.orientationAtBuild[body] * props.centroid;
-    b.orientationAtBuild[body] =
-        (b.orientationAtBuild[body] * Quat(props.principalAxes)).normalized();
-    const Quat q = b.orientation[body];
-    const Vec3 shift = q * props.centroid;
-    const Quat newOrientation = (q * Quat(props.principalAxes)).normalized();
+    const Quat axes(props.principalAxes);
+    auto intoNewFrame = [&](Vec3& position, Quat& orientation) {
+        const Vec3 shift = orientation * props.centroid;
+        position += shift;
+        orientation = (orientation * axes).normalized();
+        return shift;
+    };
+    intoNewFrame(b.positionAtBuild[body], b.orientationAtBuild[body]);
     const Vec3 omega = b.angularVelocity[body];
-    b.position[body] += shift;
+    const Vec3 shift = intoNewFrame(b.position[body], b.orientation[body]);
+    const Quat newOrientation = b.orientation[body];
     b.velocity[body] += omega.cross(shift); // the material point now at the centroid
-    b.orientation[body] = newOrientation;
     b.mass[body] = props.mass;
     b.inverseMass[body] = 1 / props.mass;
     b.principalInertia[body] = props.principalMoments;
@@ -96,8 +98,10 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
     b.memberReach[body] = reach;
     b.boundingRadius[body] = bound;
     placeMembers(body);
-    m_massesChanged = true;
-    if (merged) m_prepared = false; // histories are carried by key
+    // The skin is checked before the next forces; a merged member needs a build (histories
+    // are carried by key). The new mass enters the time step at its next periodic estimate.
+    m_bodiesReshaped = true;
+    if (merged) m_prepared = false;
 }
 
 } // namespace abrade

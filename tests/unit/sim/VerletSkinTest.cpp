@@ -1,6 +1,6 @@
 /// The Verlet skin (default, setSkin, the builds that displacements and wear reshapes call
-/// for) and the contact members: the clump members that
-/// are placed every step, the others being placed when the spheres are read.
+/// for) and the contact members: the clump members that are placed every step, the others
+/// being placed when the spheres are read.
 
 #include "abrade/shape/UnionMassProperties.hpp"
 #include "abrade/sim/Simulation.hpp"
