@@ -303,7 +303,7 @@ Real fallTime(const Simulation& sim, Real gravity) {
     return std::sqrt(2 * 2 * largest / gravity);
 }
 
-Real coordinationNumber(const Simulation& sim) {
+ParticleContacts particleContacts(const Simulation& sim) {
     const ContactSet& contacts = sim.sphereContacts();
     const std::span<const BodyId> body = sim.sphereBodies();
     std::vector<std::uint64_t> pairs;
@@ -313,9 +313,13 @@ Real coordinationNumber(const Simulation& sim) {
         const auto b = std::uint32_t(body[contacts.second[k]]);
         pairs.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
+    const std::size_t touchingSpheres = pairs.size();
     std::sort(pairs.begin(), pairs.end());
-    const auto distinct = std::unique(pairs.begin(), pairs.end()) - pairs.begin();
-    return sim.bodies().size() == 0 ? 0 : 2.0 * Real(distinct) / Real(sim.bodies().size());
+    const auto distinct = std::size_t(std::unique(pairs.begin(), pairs.end()) - pairs.begin());
+    ParticleContacts c;
+    if (sim.bodies().size() > 0) c.coordination = 2.0 * Real(distinct) / Real(sim.bodies().size());
+    if (distinct > 0) c.spherePairsPerContact = Real(touchingSpheres) / Real(distinct);
+    return c;
 }
 
 Real solidVolume(const Simulation& sim) {
@@ -385,7 +389,7 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     phases.settle(kFullFriction, "settling at full friction", sample);
     report.height = cellHeight(sim, result.cell);
     report.porosity = 1 - solidVolume(sim) / enclosedVolume(sim, result.cell);
-    report.coordination = coordinationNumber(sim);
+    report.coordination = particleContacts(sim).coordination;
     report.topStress = platenStresses(sim, result.cell).second;
     report.unbalancedRatio = largestUnbalancedOverWeight(sim);
     // The triaxial stages run without gravity (physics.md §2). Without it the sample has no

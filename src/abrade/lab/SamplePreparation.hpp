@@ -102,9 +102,16 @@ Real kineticSpeed(const Simulation& sim);
 /// size from rest under gravity g (m/s²), s.
 Real fallTime(const Simulation& sim, Real gravity);
 
-/// Mean number of contacts per clump: 2 × (pairs of clumps with at least one overlapping
-/// sphere contact) / (number of bodies). Walls are not counted.
-Real coordinationNumber(const Simulation& sim);
+/// The particles' contacts as the touching sphere pairs make them. Walls are not counted.
+struct ParticleContacts {
+    /// Mean number of contacts per clump: 2 × (pairs of clumps with at least one
+    /// overlapping sphere pair) / (number of bodies).
+    Real coordination = 0;
+    /// Overlapping sphere pairs per touching pair of clumps (1 for a single-point contact;
+    /// more where two clumps touch at several members, as worn faces do).
+    Real spherePairsPerContact = 0;
+};
+ParticleContacts particleContacts(const Simulation& sim);
 
 /// Total volume of the particles, m³ (mass / density of each body's material).
 Real solidVolume(const Simulation& sim);

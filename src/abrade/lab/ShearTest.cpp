@@ -51,7 +51,9 @@ public:
         m.p = (m.sigma1 + 2 * m.sigma3) / 3;
         m.stressRatio = m.q / m.p;
         m.sinPhiMobilised = (m.sigma1 - m.sigma3) / (m.sigma1 + m.sigma3);
-        m.coordination = coordinationNumber(sim);
+        const ParticleContacts contacts = particleContacts(sim);
+        m.coordination = contacts.coordination;
+        m.spherePairsPerContact = contacts.spherePairsPerContact;
         m.kineticEnergy = sim.stats().kineticEnergy;
         m.inertialNumber =
             std::abs(strainRate) * m_state.meanDiameter * std::sqrt(m_density / m.p);
@@ -89,7 +91,8 @@ std::vector<std::string> shearColumns() {
             "membrane_stress",
             "time",
             "mass_lost_total_pct",
-            "mass_pending_pct"};
+            "mass_pending_pct",
+            "sphere_pairs_per_contact"};
 }
 
 std::vector<double> shearRow(const ShearMeasurement& m) {
@@ -108,7 +111,8 @@ std::vector<double> shearRow(const ShearMeasurement& m) {
             m.membraneStress,
             m.time,
             m.massLostTotalPercent,
-            m.massPendingPercent};
+            m.massPendingPercent,
+            m.spherePairsPerContact};
 }
 
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,

@@ -25,7 +25,7 @@ struct ShearMeasurement {
     Real p = 0;                ///< (σ1 + 2σ3)/3, Pa
     Real stressRatio = 0;      ///< q/p
     Real sinPhiMobilised = 0;  ///< (σ1 − σ3)/(σ1 + σ3)
-    Real coordination = 0;     ///< coordinationNumber()
+    Real coordination = 0;     ///< ParticleContacts::coordination
     Real kineticEnergy = 0;    ///< J
     Real inertialNumber = 0;   ///< ε̇ d √(ρ/p)
     /// Mass worn away since the test began by Archard's law, % of the sample's initial mass
@@ -37,6 +37,8 @@ struct ShearMeasurement {
     Real massLostTotalPercent = 0;
     /// Of it, the part not yet taken from the particles' geometry (docs/wear.md), %.
     Real massPendingPercent = 0;
+    /// ParticleContacts::spherePairsPerContact: how many member pairs carry a contact.
+    Real spherePairsPerContact = 0;
 };
 
 /// The columns of a test's series.csv, in ShearMeasurement's order.

@@ -99,6 +99,30 @@ TEST(SamplePreparation, KineticSpeedIsTheSpeedOfTheKineticEnergyOverTheMass) {
     EXPECT_NEAR(kineticSpeed(sim), std::sqrt(2 * energy / (2 * mass)), 1e-12);
 }
 
+// Two two-sphere clumps stacked so that both member pairs overlap, and a lone sphere touching
+// one member of the lower clump: 3 overlapping sphere pairs make 2 particle contacts among 3
+// particles.
+TEST(SamplePreparation, ParticleContactsCountClumpPairsAndTheSpherePairsThatMakeThem) {
+    Simulation sim(SimulationSettings{});
+    const MaterialId m = sim.addMaterial(Material{"rock", 1e8, 0.25, 0.5, 2650, false});
+    auto addPair = [&](Real height) {
+        BodyDescription clump;
+        clump.members = {Sphere{Vec3(-0.01, 0, 0), 0.01}, Sphere{Vec3(0.01, 0, 0), 0.01}};
+        clump.mass = 0.01;
+        clump.principalInertia = Vec3(1e-6, 2e-6, 2e-6);
+        clump.position = Vec3(0.01, 0, height);
+        clump.material = m;
+        sim.addBody(clump);
+    };
+    addPair(0);
+    addPair(0.019);                            // 1 mm overlap at each member pair
+    sim.addSphere(Vec3(0.039, 0, 0), 0.01, m); // 1 mm overlap with the lower clump's right member
+    sim.run(1);
+    const ParticleContacts contacts = particleContacts(sim);
+    EXPECT_DOUBLE_EQ(contacts.coordination, 2.0 * 2 / 3);
+    EXPECT_DOUBLE_EQ(contacts.spherePairsPerContact, 1.5);
+}
+
 // With a force criterion no sample meets (1e-12 of a weight), the settling phases end on the
 // kinetic speed when it is set, and without it the preparation stops at the time limit.
 TEST(SamplePreparation, ASettlingPhaseEndsOnTheKineticSpeedWhenItIsSet) {
