@@ -48,7 +48,10 @@ struct BlockLoads {
 };
 
 // The law over pairs [start, start + count): plain numbers throughout (no Eigen) and
-// selects instead of branches, the form the compiler vectorises.
+// selects instead of branches, the form the compiler vectorises. With `Uniform` (all spheres
+// of one material, arrays.uniformPair set) the pair constants are loop invariants, neither
+// looked up nor staged per pair.
+template <bool Uniform>
 void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, BlockLoads& out) {
     const std::int32_t* __restrict first = arrays.first;
     const std::int32_t* __restrict second = arrays.second;
@@ -68,11 +71,13 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
         const std::int64_t k = start + i;
         for (int c = 0; c < 5; ++c)
             hist[c][i] = H[5 * k + c];
-        const PairParams& pair =
-            arrays.uniformPair ? *arrays.uniformPair
-                               : pairTable[material[first[k]] * nMaterials + material[second[k]]];
-        eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
+        if constexpr (!Uniform) {
+            const PairParams& pair =
+                pairTable[material[first[k]] * nMaterials + material[second[k]]];
+            eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
+        }
     }
+    const PairParams uniform = Uniform ? *arrays.uniformPair : PairParams{};
 #pragma omp simd
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
@@ -106,8 +111,8 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
         law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
         Real fxk, fyk, fzk, fn, sliding, kn, ks;
         law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
-                          PairParams{eStar[i], gStar[i], friction[i]}, sx, sy, sz, slide, work, fxk,
-                          fyk, fzk, fn, sliding, kn, ks);
+                          Uniform ? uniform : PairParams{eStar[i], gStar[i], friction[i]}, sx, sy,
+                          sz, slide, work, fxk, fyk, fzk, fn, sliding, kn, ks);
         // A candidate that does not touch: no force, and its shear spring is cut.
         const Real keep = touches ? Real(1) : Real(0);
         fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
@@ -166,7 +171,10 @@ void Simulation::computeContactForces() {
             // vectorises), then the forces of the touching pairs are scattered in order.
             for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
                 const int count = int(std::min<std::int64_t>(kBlock, end - start));
-                lawOverBlock(arrays, start, count, loads);
+                if (arrays.uniformPair)
+                    lawOverBlock<true>(arrays, start, count, loads);
+                else
+                    lawOverBlock<false>(arrays, start, count, loads);
                 for (int i = 0; i < count; ++i) {
                     if (loads.touching[i] == 0) continue;
                     const Vec3 f(loads.fx[i], loads.fy[i], loads.fz[i]);
