@@ -54,14 +54,4 @@ ForcePartitions::Accumulator* ForcePartitions::clearedBuffer(std::int32_t p) {
     return begin;
 }
 
-ForcePartitions::Accumulator ForcePartitions::gather(std::int32_t sphere) const {
-    Accumulator sum;
-    for (std::int32_t c = m_slotStart[sphere]; c < m_slotStart[sphere + 1]; ++c) {
-        const Accumulator& a = m_storage[std::size_t(m_slots[c])];
-        sum.force += a.force;
-        sum.torque += a.torque;
-    }
-    return sum;
-}
-
 } // namespace abrade

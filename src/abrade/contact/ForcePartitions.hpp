@@ -40,8 +40,17 @@ public:
     /// Slots of the two spheres of pair k in its partition's buffer.
     const std::array<std::int32_t, 2>& pairSlots(std::int64_t k) const { return m_pairSlots[k]; }
 
-    /// Sum, in partition order, of what the partitions touching `sphere` gathered.
-    Accumulator gather(std::int32_t sphere) const;
+    /// Sum, in partition order, of what the partitions touching `sphere` gathered. Inline:
+    /// the force reduction calls it for every contact member at every step.
+    Accumulator gather(std::int32_t sphere) const {
+        Accumulator sum;
+        for (std::int32_t c = m_slotStart[sphere]; c < m_slotStart[sphere + 1]; ++c) {
+            const Accumulator& a = m_storage[std::size_t(m_slots[c])];
+            sum.force += a.force;
+            sum.torque += a.torque;
+        }
+        return sum;
+    }
 
 private:
     std::vector<std::int32_t> m_firstPair;   ///< partition p holds pairs [first[p], first[p+1])

@@ -84,13 +84,6 @@ std::span<const std::int32_t> MeshContactList::candidates(std::int32_t g) const 
     return {m_candidates.data() + begin, end - begin};
 }
 
-void MeshContactList::addSphereLoads(SphereId s, Accumulator& acc) const {
-    for (std::int32_t g = firstGroup(s); g < endGroup(s); ++g) {
-        acc.force += m_loads[std::size_t(g)].force;
-        acc.torque += m_loads[std::size_t(g)].torque;
-    }
-}
-
 std::int32_t MeshContactList::chunkEnd(std::int32_t c) const {
     return std::min((c + 1) * kGroupsPerChunk, groupCount());
 }

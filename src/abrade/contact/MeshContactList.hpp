@@ -86,8 +86,14 @@ public:
     std::int32_t firstGroup(SphereId s) const { return m_sphereStart[std::size_t(s)]; }
     /// See firstGroup.
     std::int32_t endGroup(SphereId s) const { return m_sphereStart[std::size_t(s) + 1]; }
-    /// Adds this step's mesh loads of sphere s to `acc`, in group order.
-    void addSphereLoads(SphereId s, Accumulator& acc) const;
+    /// Adds this step's mesh loads of sphere s to `acc`, in group order. Inline: the force
+    /// reduction calls it for every contact member at every step, most of them in no group.
+    void addSphereLoads(SphereId s, Accumulator& acc) const {
+        for (std::int32_t g = firstGroup(s); g < endGroup(s); ++g) {
+            acc.force += m_loads[std::size_t(g)].force;
+            acc.torque += m_loads[std::size_t(g)].torque;
+        }
+    }
 
     /// Number of chunks of groups.
     std::int32_t chunkCount() const { return std::int32_t(m_chunks.size()); }
