@@ -31,6 +31,13 @@ inline Quat rotatedBy(const Quat& q, const Vec3& omega, Real dt) {
     return (Quat(Eigen::AngleAxis<Real>(angle, omega.normalized())) * q).normalized();
 }
 
+// Places the single member of lone sphere i at its body's x, v and ω.
+inline void placeLoneSphere(SphereStore& spheres, const BodyStore& b, std::int64_t i) {
+    const SphereId s = b.firstSphere[i];
+    spheres.geometry[s].position = b.position[i];
+    spheres.motion[s] = SphereMotion{b.velocity[i], b.angularVelocity[i]};
+}
+
 } // namespace
 
 bool Simulation::integrateBodies() {
@@ -44,7 +51,9 @@ bool Simulation::integrateBodies() {
     // are at hand (a pass of its own over the bodies measured 5-7% of a step of 27,000
     // spheres, this about 3%: docs/reliability.md). Only ever set.
     std::atomic<bool> failed = false;
-    parallelFor(m_settings.threads, n, [&](std::int64_t i) {
+    // Inlined into the loop: called once per body (GCC's choice for so large a body), it
+    // reloaded every array's address from its captures for each body.
+    const auto integrate = [&](std::int64_t i) __attribute__((always_inline)) {
         const bool lone = b.isLoneSphere[i];
         switch (b.motion[i]) {
         case Motion::Fixed:
@@ -73,7 +82,8 @@ bool Simulation::integrateBodies() {
                 const Real invInertia = b.inverseInertia[i][0];
                 dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
                 b.angularVelocity[i] += torque * (dt * invInertia);
-                placeMembers(i); // a lone sphere is its own member: place it while it is hot
+                // A lone sphere is its own member: placed while it is hot, and inline.
+                placeLoneSphere(m_spheres, b, i);
                 break;
             }
             Quat& q = b.orientation[i];
@@ -95,7 +105,8 @@ bool Simulation::integrateBodies() {
         }
         if (mayHaveFault(b, std::size_t(i), dt, maxTravel))
             failed.store(true, std::memory_order_relaxed);
-    });
+    };
+    parallelFor(m_settings.threads, n, integrate);
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
@@ -122,8 +133,7 @@ void Simulation::placeMembers(std::int64_t i) {
     const Vec3& v = b.velocity[i];
     const Vec3& w = b.angularVelocity[i];
     if (b.isLoneSphere[i]) {
-        m_spheres.geometry[first].position = x;
-        m_spheres.motion[first] = SphereMotion{v, w};
+        placeLoneSphere(m_spheres, b, i);
         return;
     }
     const Mat3 rotation = b.orientation[i].toRotationMatrix();
