@@ -40,6 +40,7 @@ LABEL_RATIO = "stress ratio q/p (–)"
 LABEL_VOLUME = "volumetric strain $\\varepsilon_v$ (%)\ncontraction +"
 LABEL_FRICTION = r"mobilised friction sin$\,\phi_{mob}$ (–)"
 LABEL_MASS = "mass lost\n(% of initial sample mass)"
+LABEL_PAIRS = "sphere pairs per\nparticle contact (–)"
 
 
 def file_stem(name):
@@ -124,24 +125,34 @@ def comparison_pressure(run):
     return max(counts, key=lambda p: (counts[p], -abs(p - FIGURE_PRESSURE)))
 
 
+def wear_panels(tests):
+    """The panels of Fig. 10 for these tests: (column, y label, scale) each. The member
+    sphere pairs per particle contact (docs/triaxial-cell.md) join when every test has them:
+    they show whether worn stones meet at more points."""
+    panels = [("stress_ratio", LABEL_RATIO, 1), ("volumetric_strain", LABEL_VOLUME, 100),
+              ("mass_lost_pct", LABEL_MASS, 1)]
+    if tests and all("sphere_pairs_per_contact" in t.columns for t in tests):
+        panels.append(("sphere_pairs_per_contact", LABEL_PAIRS, 1))
+    return panels
+
+
 def wear_figure(run, folder):
-    """Fig. 10: the series at one σ3: q/p, εv and mass lost against εa."""
+    """Fig. 10: the series at one σ3: q/p, εv and mass lost (and, when the CSVs have them,
+    the sphere pairs per particle contact) against εa."""
     pressure = comparison_pressure(run)
-    fig, axes = plt.subplots(3, 1, figsize=(6.0, 8.4), sharex=True)
-    for series in run.series:
-        for test in series.tests:
-            if test.confining_pressure != pressure:
-                continue
-            label = f"k = {k_text(series.wear_coefficient)}"
-            axes[0].plot(100 * test.axial, test.column("stress_ratio"), lw=0.9, label=label)
-            axes[1].plot(100 * test.axial, 100 * test.column("volumetric_strain"), lw=0.9,
-                         label=label)
-            axes[2].plot(100 * test.axial, test.column("mass_lost_pct"), lw=1.2, label=label)
-    for ax, label in zip(axes, (LABEL_RATIO, LABEL_VOLUME, LABEL_MASS)):
+    tests = [(series, test) for series in run.series for test in series.tests
+             if test.confining_pressure == pressure]
+    panels = wear_panels([test for _, test in tests])
+    fig, axes = plt.subplots(len(panels), 1, figsize=(6.0, 2.8 * len(panels)), sharex=True)
+    for series, test in tests:
+        label = f"k = {k_text(series.wear_coefficient)}"
+        for ax, (column, _, scale) in zip(axes, panels):
+            ax.plot(100 * test.axial, scale * test.column(column), lw=0.9, label=label)
+    for ax, (_, label, _) in zip(axes, panels):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    axes[2].set_xlabel(LABEL_AXIAL)
+    axes[-1].set_xlabel(LABEL_AXIAL)
     axes[0].set_title(f"Fig. 10 equivalent: σ3 = {pressure / 1e3:g} kPa, raw data", fontsize=10)
     return save(fig, folder, "wear.png")
 

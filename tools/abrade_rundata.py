@@ -18,7 +18,7 @@ REQUIRED_COLUMNS = ("axial_strain", "volumetric_strain", "stress_ratio", "sin_ph
                     "coordination", "inertial_number", "mass_lost_pct")
 
 # Columns read when present: an older series.csv may lack them.
-OPTIONAL_COLUMNS = ("membrane_stress",)
+OPTIONAL_COLUMNS = ("membrane_stress", "sphere_pairs_per_contact")
 
 # The paper's moving average: ± 4 neighbouring data points (a centred window of 9).
 HALF_WINDOW = 4

@@ -456,6 +456,35 @@ class ConfiningPressure(InRunFolder):
         self.assertTrue(verdict_of(section).startswith("not evaluated"), section)
 
 
+class WearPanels(InRunFolder):
+    def run_with_pairs(self, pairs_in):
+        """A k = 0 and a k = 1e-7 test at 60 kPa; the tests named in pairs_in get a
+        sphere_pairs_per_contact column (1.5 on every row)."""
+        write_run(self.folder, {"k0": (0.0, {"p60": (60e3, series_rows(60e3))}),
+                                "k1e-07": (1e-7, {"p60": (60e3, series_rows(60e3, mass=0.2))})})
+        for series in pairs_in:
+            path = self.folder / series / "p60/series.csv"
+            lines = path.read_text().splitlines()
+            path.write_text("\n".join([lines[0] + ",sphere_pairs_per_contact"]
+                                      + [line + ",1.5" for line in lines[1:]]) + "\n")
+        return [t for s in load_run(self.folder).series for t in s.tests]
+
+    def columns(self, tests):
+        return [column for column, _, _ in abrade_plot.wear_panels(tests)]
+
+    def test_the_pairs_panel_joins_when_every_test_has_the_column(self):
+        tests = self.run_with_pairs(["k0", "k1e-07"])
+        self.assertEqual(self.columns(tests), ["stress_ratio", "volumetric_strain",
+                                               "mass_lost_pct", "sphere_pairs_per_contact"])
+        self.assertEqual(list(tests[1].column("sphere_pairs_per_contact")[:2]), [1.5, 1.5])
+        self.assertTrue(abrade_plot.wear_figure(load_run(self.folder), self.folder))
+
+    def test_without_the_column_in_one_test_the_figure_keeps_three_panels(self):
+        tests = self.run_with_pairs(["k1e-07"])
+        self.assertEqual(self.columns(tests),
+                         ["stress_ratio", "volumetric_strain", "mass_lost_pct"])
+
+
 class BadInput(InRunFolder):
     def setUp(self):
         super().setUp()
