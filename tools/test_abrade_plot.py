@@ -22,6 +22,7 @@ from pathlib import Path
 from unittest import mock
 
 import numpy as np
+from PIL import Image
 
 TOOLS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TOOLS))
@@ -477,7 +478,10 @@ class WearPanels(InRunFolder):
         self.assertEqual(self.columns(tests), ["stress_ratio", "volumetric_strain",
                                                "mass_lost_pct", "sphere_pairs_per_contact"])
         self.assertEqual(list(tests[1].column("sphere_pairs_per_contact")[:2]), [1.5, 1.5])
-        self.assertTrue(abrade_plot.wear_figure(load_run(self.folder), self.folder))
+        name = abrade_plot.wear_figure(load_run(self.folder), self.folder)
+        # Four panels of 2.8 in at the tool's DPI: the panel reached the figure.
+        with Image.open(self.folder / name) as image:
+            self.assertEqual(image.size[1], round(4 * 2.8 * abrade_plot.DPI))
 
     def test_without_the_column_in_one_test_the_figure_keeps_three_panels(self):
         tests = self.run_with_pairs(["k1e-07"])

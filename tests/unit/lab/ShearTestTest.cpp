@@ -5,6 +5,7 @@
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/lab/IsotropicCompression.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
+#include "abrade/lab/SamplePreparation.hpp"
 
 #include "unit/lab/SmallSample.hpp"
 
@@ -55,6 +56,9 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
         return sum / Real(sim.bodies().size());
     }();
     for (const ShearMeasurement& m : rows) {
+        EXPECT_EQ(shearRow(m).size(), shearColumns().size());
+        // Every touching pair of clumps touches through at least one pair of members.
+        EXPECT_GE(m.spherePairsPerContact, 1.0) << m.axialStrain;
         largestRatio = std::max(largestRatio, m.stressRatio);
         // The membrane holds the confining pressure while the sample is sheared (measured:
         // within 1%; docs/triaxial-cell.md).
@@ -67,6 +71,10 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
                         0.02 * m.inertialNumber);
         }
     }
+    // The last row is measured on the final state: its contact figures are that state's.
+    const ParticleContacts last = particleContacts(sim);
+    EXPECT_EQ(rows.back().coordination, last.coordination);
+    EXPECT_EQ(rows.back().spherePairsPerContact, last.spherePairsPerContact);
     EXPECT_GE(largestRatio, 0.5);
     ASSERT_GT(strainControlled, 5);
     EXPECT_GT(meanQ / strainControlled, 0);
