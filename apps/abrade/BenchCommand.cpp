@@ -110,12 +110,14 @@ void runBench(const BenchOptions& o) {
     fmt::print("{{\"case\": \"{}\", \"n_bodies\": {}, \"n_spheres\": {}, \"threads\": {}, "
                "\"steps\": {}, \"wall_s\": {:.4f}, \"steps_per_s\": {:.1f}, "
                "\"particle_steps_per_s\": {:.4g}, \"contacts\": {}, \"wall_contacts\": {}, "
-               "\"mean_z\": {:.7g}, \"builds\": {}, \"candidates\": {}, \"skin\": {:.4g}, "
+               "\"mean_z\": {:.7g}, \"builds\": {}, \"partial_builds\": {}, \"candidates\": {}, "
+               "\"skin\": {:.4g}, "
                "\"time_step\": {:.4g}, \"critical_time_step\": {:.4g}}}\n",
                o.caseName, sim.bodies().size(), sim.spheres().size(), o.threads, o.steps, wall,
                double(o.steps) / wall, bodies * double(o.steps) / wall, st.sphereContacts,
-               st.wallContacts, meanZ, sim.buildCount(), sim.sphereContacts().size(),
-               sim.settings().skin, sim.currentTimeStep(), sim.criticalTimeStep());
+               st.wallContacts, meanZ, sim.buildCount(), sim.partialBuildCount(),
+               sim.sphereContacts().size(), sim.settings().skin, sim.currentTimeStep(),
+               sim.criticalTimeStep());
 }
 
 } // namespace

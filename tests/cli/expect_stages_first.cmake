@@ -1,7 +1,8 @@
 # Runs three series with --jobs 2 and checks from the parent's "[run] started JOB" lines that
 # every series' stages started before any test (a test's id is SERIES/TEST), and that the
 # test restricted to k = 0 ran there only and is in run.json there only, with its rate, and
-# that each test ended with its cost (steps, contact-list builds, wall time, ms per step).
+# that each test ended with its cost (steps, full and partial contact-list builds, wall time,
+# ms per step).
 #
 #   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> -P expect_stages_first.cmake
 
@@ -18,7 +19,7 @@ if(NOT count EQUAL 7)
                       "${messages}")
 endif()
 set(cost "done: axial strain [0-9.]+% after [0-9.]+ s simulated, ")
-string(APPEND cost "this process [1-9][0-9]* steps \\([0-9]+ contact-list builds\\) in [0-9.]+ min, ")
+string(APPEND cost "this process [1-9][0-9]* steps \\([0-9]+ full contact-list builds, [0-9]+ partial\\) in [0-9.]+ min, ")
 string(APPEND cost "[0-9.]+ ms per step")
 string(REGEX MATCHALL "${cost}" dones "${messages}")
 list(LENGTH dones count)

@@ -47,6 +47,7 @@ add_library(abrade_sanitized_engine STATIC
   ${ABRADE_SRC}/sim/ContactStage.cpp
   ${ABRADE_SRC}/sim/MeshWallStage.cpp
   ${ABRADE_SRC}/sim/MotionStage.cpp
+  ${ABRADE_SRC}/sim/PartialRebuild.cpp
   ${ABRADE_SRC}/sim/Simulation.cpp
   ${ABRADE_SRC}/sim/SimulationCheckpoint.cpp
   ${ABRADE_SRC}/sim/StateCheck.cpp
@@ -114,6 +115,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/sim/BodyMotionTest.cpp
   ${ABRADE_UNIT}/sim/MeshWallLoadsTest.cpp
   ${ABRADE_UNIT}/sim/MeshWallTest.cpp
+  ${ABRADE_UNIT}/sim/PartialRebuildTest.cpp
   ${ABRADE_UNIT}/sim/SimulationCheckpointTest.cpp
   ${ABRADE_UNIT}/sim/StateCheckTest.cpp
   ${ABRADE_UNIT}/sim/VerletSkinTest.cpp

@@ -29,11 +29,10 @@ public:
     const Vec3& boundCentre(std::int32_t t) const { return m_centres[std::size_t(t)]; }
     /// Radius of the bounding sphere of triangle t, m.
     Real boundRadius(std::int32_t t) const { return m_radii[std::size_t(t)]; }
-    /// Distance from x to the plane of triangle t, m: a lower bound of the distance to the
+    /// Unit normal of triangle t (zero for a degenerate triangle). |n·(x − c_t)| is the
+    /// distance from x to the triangle's plane: a lower bound of the distance to the
     /// triangle, cheaper than the closest point (0 for a degenerate triangle).
-    Real planeDistance(std::int32_t t, const Vec3& x) const {
-        return std::abs(m_normals[std::size_t(t)].dot(x - m_centres[std::size_t(t)]));
-    }
+    const Vec3& planeNormal(std::int32_t t) const { return m_normals[std::size_t(t)]; }
 
 private:
     std::int32_t cellOf(Real x, int axis) const;

@@ -131,7 +131,8 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     const ShearGauge gauge(cell, pressure, wear, state, sim.bodyDensity(0));
     const auto wallStart = Clock::now();
     auto lastReport = wallStart;
-    const std::int64_t firstStep = sim.stepCount(), firstBuild = sim.buildCount();
+    const std::int64_t firstStep = sim.stepCount(), firstBuild = sim.buildCount(),
+                       firstPartialBuild = sim.partialBuildCount();
     const Real firstStrain = gauge.axialStrain(sim);
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
@@ -224,9 +225,11 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         const std::int64_t steps = sim.stepCount() - firstStep;
         outputs.progress(fmt::format(
             "[{}] done: axial strain {:.3f}% after {:.4f} s simulated, this process {} steps "
-            "({} contact-list builds) in {:.1f} min, {:.3f} ms per step",
+            "({} full contact-list builds, {} partial) in {:.1f} min, {:.3f} ms "
+            "per step",
             test.name, 100 * gauge.axialStrain(sim), sim.time() - state.startTime, steps,
-            sim.buildCount() - firstBuild, wall / 60, steps > 0 ? 1e3 * wall / Real(steps) : 0));
+            sim.buildCount() - firstBuild, sim.partialBuildCount() - firstPartialBuild, wall / 60,
+            steps > 0 ? 1e3 * wall / Real(steps) : 0));
     }
     setCellMotion(sim, cell, 0, {});
 }

@@ -27,35 +27,103 @@ void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
 
 } // namespace
 
-std::pair<Real, Real> Simulation::largestDisplacementsSinceBuild() const {
+Real Simulation::squaredDisplacementSinceBuild(std::int64_t i) const {
     const BodyStore& b = m_bodies;
-    const std::int64_t n = std::int64_t(b.size());
     // A member at distance ρ from the centroid moves by at most |ΔX| + 2ρ sin(θ/2), and
     // sin(θ/2) is the norm of the vector part of the relative rotation: no trigonometry.
-    // The largest squares are taken, so a lone sphere needs no square root.
+    // The square is returned, so a lone sphere needs no square root.
     // A member reshaped by wear adds its own move (BodyStore::reshapeSinceBuild).
-    const LargestTwo largest2 = parallelLargestTwo(m_settings.threads, n, [&](std::int64_t i) {
-        const Vec3 moved = b.position[i] - b.positionAtBuild[i];
-        if (b.isLoneSphere[i] && b.reshapeSinceBuild[i] == 0) return moved.squaredNorm();
-        const Real d = moved.norm() + b.reshapeSinceBuild[i] +
-                       2 * b.memberReach[i] *
-                           (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
-        return d * d;
-    });
+    const Vec3 moved = b.position[i] - b.positionAtBuild[i];
+    if (b.isLoneSphere[i] && b.reshapeSinceBuild[i] == 0) return moved.squaredNorm();
+    const Real d = moved.norm() + b.reshapeSinceBuild[i] +
+                   2 * b.memberReach[i] *
+                       (b.orientationAtBuild[i].conjugate() * b.orientation[i]).vec().norm();
+    return d * d;
+}
+
+std::pair<Real, Real> Simulation::largestDisplacementsSinceBuild() const {
+    const LargestTwo largest2 =
+        parallelLargestTwo(m_settings.threads, std::int64_t(m_bodies.size()),
+                           [&](std::int64_t i) { return squaredDisplacementSinceBuild(i); });
     return {std::sqrt(largest2.first), std::sqrt(largest2.second)};
+}
+
+Real Simulation::wallTravelSinceBuild() const {
+    Real walls = 0;
+    for (const PlaneWall& p : m_planes)
+        walls = std::max(walls, p.travelSinceBuild);
+    return std::max(walls, maxMeshDisplacementSinceBuild());
 }
 
 void Simulation::rebuildContactsIfNeeded() {
     const auto [largest, second] = largestDisplacementsSinceBuild();
-    Real walls = 0;
-    for (const PlaneWall& p : m_planes)
-        walls = std::max(walls, p.travelSinceBuild);
-    walls = std::max(walls, maxMeshDisplacementSinceBuild());
+    const Real walls = wallTravelSinceBuild();
     // Two spheres of different bodies close their gap by at most the sum of the two largest
     // body displacements (not twice the largest: a loose stone rattling at the platens'
     // corner would otherwise force a build twice as often); a sphere and a wall by the
     // largest + travel. (NaN positions compare false here; the fault check reports them.)
-    if (largest + second > m_settings.skin || largest + walls > m_settings.skin) buildContacts();
+    if (!(largest + second > m_settings.skin || largest + walls > m_settings.skin)) return;
+    // A few bodies far ahead of the rest (a stone shot out of the packing) get new lists
+    // of their own, and the walls new lists if they moved; the others keep theirs
+    // (sim/PartialRebuild.cpp).
+    if (!rebuildPartly(walls)) buildContacts();
+}
+
+void Simulation::appendMemberPairs(std::int32_t i, std::int32_t j, Real margin,
+                                   MemberScratch& scratch, std::vector<std::uint64_t>& out) const {
+    if (m_bodies.isLoneSphere[i] && m_bodies.isLoneSphere[j]) {
+        out.push_back(pairKey(m_bodies.firstSphere[i], m_bodies.firstSphere[j]));
+        return;
+    }
+    std::vector<SphereId>& nearA = scratch.nearA;
+    std::vector<SphereId>& nearB = scratch.nearB;
+    membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i], m_bodies.position[j],
+                m_bodies.boundingRadius[j] + margin, nearA);
+    membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j], m_bodies.position[i],
+                m_bodies.boundingRadius[i] + margin, nearB);
+    for (SphereId a : nearA) {
+        const SphereGeometry& ga = m_spheres.geometry[a];
+        for (SphereId b : nearB) {
+            const SphereGeometry& gb = m_spheres.geometry[b];
+            const Real reach = ga.radius + gb.radius + margin;
+            if ((ga.position - gb.position).squaredNorm() < reach * reach)
+                out.push_back(pairKey(a, b)); // a < b: bodies i < j own ranges in order
+        }
+    }
+}
+
+void Simulation::appendPlaneCandidates(std::size_t i, Real margin,
+                                       std::vector<std::uint64_t>& out) const {
+    for (std::size_t p = 0; p < m_planes.size(); ++p) {
+        const PlaneWall& w = m_planes[p];
+        const Real gap = w.normal.dot(m_bodies.position[i] - w.point);
+        if (gap >= m_bodies.boundingRadius[i] + margin) continue;
+        const SphereId first = m_bodies.firstSphere[i];
+        for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
+            const SphereGeometry& g = m_spheres.geometry[s];
+            if (g.radius > 0 && w.normal.dot(g.position - w.point) < g.radius + margin)
+                out.push_back(pairKey(s, std::int32_t(p)));
+        }
+    }
+}
+
+void Simulation::rebuildWallContacts(std::span<const Real> moved) {
+    auto margin = [&](std::size_t i) { return m_settings.skin + (moved.empty() ? 0 : moved[i]); };
+    std::vector<std::uint64_t> wallKeys;
+    for (std::size_t i = 0; i < m_bodies.size(); ++i)
+        appendPlaneCandidates(i, margin(i), wallKeys);
+    std::sort(wallKeys.begin(), wallKeys.end());
+    m_wallContacts.rebuild(std::move(wallKeys));
+    for (PlaneWall& p : m_planes)
+        p.travelSinceBuild = 0;
+    buildMeshContacts(moved);
+}
+
+void Simulation::keepFrictionalWork(std::uint64_t key, const ShearHistory& history) {
+    // The frictional work a dropped pair has not yet given to the wear model is kept.
+    if (history.frictionalWork == 0) return;
+    m_droppedWork[std::size_t(keyFirst(key))] += 0.5 * history.frictionalWork;
+    m_droppedWork[std::size_t(keySecond(key))] += 0.5 * history.frictionalWork;
 }
 
 void Simulation::buildContacts() {
@@ -72,31 +140,14 @@ void Simulation::buildContacts() {
 #pragma omp parallel num_threads(threads)
     {
         std::vector<std::uint64_t>& mine = found[omp_get_thread_num()];
-        std::vector<SphereId> nearA, nearB;
+        MemberScratch scratch;
         const std::int32_t nb = std::int32_t(nBodies);
 #pragma omp for schedule(dynamic, 256)
         for (std::int32_t chunk = 0; chunk < nb; chunk += 256) {
-            m_grid.forEachPair(
-                chunk, std::min(chunk + 256, nb), [&](std::int32_t i, std::int32_t j) {
-                    if (m_bodies.isLoneSphere[i] && m_bodies.isLoneSphere[j]) {
-                        mine.push_back(pairKey(m_bodies.firstSphere[i], m_bodies.firstSphere[j]));
-                        return;
-                    }
-                    membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i],
-                                m_bodies.position[j], m_bodies.boundingRadius[j] + skin, nearA);
-                    membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j],
-                                m_bodies.position[i], m_bodies.boundingRadius[i] + skin, nearB);
-                    for (SphereId a : nearA) {
-                        const SphereGeometry& ga = m_spheres.geometry[a];
-                        for (SphereId b : nearB) {
-                            const SphereGeometry& gb = m_spheres.geometry[b];
-                            const Real reach = ga.radius + gb.radius + skin;
-                            if ((ga.position - gb.position).squaredNorm() < reach * reach)
-                                mine.push_back(
-                                    pairKey(a, b)); // a < b: bodies i < j own ranges in order
-                        }
-                    }
-                });
+            m_grid.forEachPair(chunk, std::min(chunk + 256, nb),
+                               [&](std::int32_t i, std::int32_t j) {
+                                   appendMemberPairs(i, j, skin, scratch, mine);
+                               });
         }
     }
     std::vector<std::uint64_t> keys;
@@ -107,40 +158,18 @@ void Simulation::buildContacts() {
     for (const auto& f : found)
         keys.insert(keys.end(), f.begin(), f.end());
     std::sort(keys.begin(), keys.end());
-    // The frictional work a dropped pair has not yet given to the wear model is kept.
     m_droppedWork.resize(m_spheres.size(), 0);
-    m_sphereContacts.rebuild(std::move(keys), [&](std::uint64_t key, const ShearHistory& h) {
-        if (h.frictionalWork == 0) return;
-        m_droppedWork[std::size_t(keyFirst(key))] += 0.5 * h.frictionalWork;
-        m_droppedWork[std::size_t(keySecond(key))] += 0.5 * h.frictionalWork;
+    m_sphereContacts.rebuild(std::move(keys), [this](std::uint64_t key, const ShearHistory& h) {
+        keepFrictionalWork(key, h);
     });
 
-    // Sphere–plane candidates, generated sphere-major so they come out sorted.
-    std::vector<std::uint64_t> wallKeys;
-    for (std::size_t i = 0; i < nBodies; ++i)
-        for (std::size_t p = 0; p < m_planes.size(); ++p) {
-            const PlaneWall& w = m_planes[p];
-            const Real gap = w.normal.dot(m_bodies.position[i] - w.point);
-            if (gap >= m_bodies.boundingRadius[i] + skin) continue;
-            const SphereId first = m_bodies.firstSphere[i];
-            for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
-                const SphereGeometry& g = m_spheres.geometry[s];
-                if (g.radius > 0 && w.normal.dot(g.position - w.point) < g.radius + skin)
-                    wallKeys.push_back(pairKey(s, std::int32_t(p)));
-            }
-        }
-    std::sort(wallKeys.begin(), wallKeys.end());
-    m_wallContacts.rebuild(std::move(wallKeys));
-
-    buildMeshContacts();
+    rebuildWallContacts({});
 
     indexContacts();
 
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;
     std::fill(m_bodies.reshapeSinceBuild.begin(), m_bodies.reshapeSinceBuild.end(), Real(0));
-    for (PlaneWall& p : m_planes)
-        p.travelSinceBuild = 0;
     ++m_buildCount;
 }
 

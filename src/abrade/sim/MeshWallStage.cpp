@@ -49,42 +49,80 @@ std::span<const Vec3> Simulation::meshVertexForces(MeshId mesh) const {
     return m_meshes.at(std::size_t(mesh)).vertexForces;
 }
 
-void Simulation::buildMeshContacts() {
+void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid, std::int64_t body,
+                                      Real margin, MeshScratch& scratch,
+                                      std::vector<MeshCandidate>& out) const {
+    // Every sphere whose surface comes within the margin of a triangle: first the triangles
+    // near the body's bounding sphere, then for each member the triangles near it by
+    // bounding sphere and by distance to their plane, then the exact distance.
+    const TriangleMesh& wall = m_meshes[mesh].mesh;
+    std::vector<std::int32_t>& triangles = scratch.triangles;
+    triangles.clear();
+    grid.query(m_bodies.position[body], m_bodies.boundingRadius[body] + margin, triangles);
+    if (triangles.empty()) return;
+    // The two filters are most of the cost (a clump near the membrane has 200 members and
+    // about 120 triangles near it): they run over plain arrays, vectorised, and only the
+    // triangles that pass both get the exact distance.
+    const std::size_t nt = triangles.size();
+    scratch.resize(nt);
+    for (std::size_t k = 0; k < nt; ++k) {
+        const std::int32_t t = triangles[k];
+        const Vec3& c = grid.boundCentre(t);
+        const Vec3& n = grid.planeNormal(t);
+        scratch.cx[k] = c.x();
+        scratch.cy[k] = c.y();
+        scratch.cz[k] = c.z();
+        scratch.radius[k] = grid.boundRadius(t);
+        scratch.nx[k] = n.x();
+        scratch.ny[k] = n.y();
+        scratch.nz[k] = n.z();
+    }
+    const Real *cx = scratch.cx.data(), *cy = scratch.cy.data(), *cz = scratch.cz.data();
+    const Real *rt = scratch.radius.data(), *nx = scratch.nx.data(), *ny = scratch.ny.data(),
+               *nz = scratch.nz.data();
+    std::uint8_t* near = scratch.near.data();
+    const SphereId first = m_bodies.firstSphere[body];
+    for (SphereId s = first; s < first + m_bodies.sphereCount[body]; ++s) {
+        const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+        if (g.radius == 0) continue; // merged into its parent by wear
+        const Real reach = g.radius + margin;
+        const Real px = g.position.x(), py = g.position.y(), pz = g.position.z();
+        bool any = false;
+#pragma omp simd reduction(|| : any)
+        for (std::size_t k = 0; k < nt; ++k) {
+            const Real dx = px - cx[k], dy = py - cy[k], dz = pz - cz[k];
+            const Real bound = reach + rt[k];
+            const bool close = dx * dx + dy * dy + dz * dz < bound * bound &&
+                               std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach;
+            near[k] = close;
+            any = any || close;
+        }
+        if (!any) continue;
+        for (std::size_t k = 0; k < nt; ++k) {
+            if (!near[k]) continue;
+            const std::int32_t t = triangles[k];
+            const auto& tri = wall.triangles[std::size_t(t)];
+            const TriangleClosestPoint closest = closestPointOnTriangle(
+                g.position, wall.vertices[std::size_t(tri[0])], wall.vertices[std::size_t(tri[1])],
+                wall.vertices[std::size_t(tri[2])]);
+            if ((g.position - closest.point).squaredNorm() < reach * reach)
+                out.push_back({pairKey(s, std::int32_t(mesh)), t});
+        }
+    }
+}
+
+void Simulation::buildMeshContacts(std::span<const Real> moved) {
     const Real skin = m_settings.skin;
     const int threads = m_settings.threads;
     std::vector<std::vector<MeshCandidate>> found(static_cast<std::size_t>(threads));
-    std::vector<std::vector<std::int32_t>> near(static_cast<std::size_t>(threads));
+    std::vector<MeshScratch> scratch(static_cast<std::size_t>(threads));
     TriangleGrid grid;
     for (std::size_t m = 0; m < m_meshes.size(); ++m) {
-        const TriangleMesh& mesh = m_meshes[m].mesh;
-        grid.build(mesh);
-        // Every sphere whose surface comes within the skin of a triangle: first the
-        // triangles near the body's bounding sphere, then for each member the triangles near
-        // it by bounding sphere and by distance to their plane, then the exact distance.
+        grid.build(m_meshes[m].mesh);
         parallelFor(threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
             const std::size_t thread = std::size_t(omp_get_thread_num());
-            std::vector<std::int32_t>& triangles = near[thread];
-            triangles.clear();
-            grid.query(m_bodies.position[i], m_bodies.boundingRadius[i] + skin, triangles);
-            if (triangles.empty()) return;
-            const SphereId first = m_bodies.firstSphere[i];
-            for (SphereId s = first; s < first + m_bodies.sphereCount[i]; ++s) {
-                const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
-                if (g.radius == 0) continue; // merged into its parent by wear
-                const Real reach = g.radius + skin;
-                for (const std::int32_t t : triangles) {
-                    const Real bound = reach + grid.boundRadius(t);
-                    if ((g.position - grid.boundCentre(t)).squaredNorm() >= bound * bound ||
-                        grid.planeDistance(t, g.position) >= reach)
-                        continue;
-                    const auto& tri = mesh.triangles[std::size_t(t)];
-                    const TriangleClosestPoint closest = closestPointOnTriangle(
-                        g.position, mesh.vertices[std::size_t(tri[0])],
-                        mesh.vertices[std::size_t(tri[1])], mesh.vertices[std::size_t(tri[2])]);
-                    if ((g.position - closest.point).squaredNorm() < reach * reach)
-                        found[thread].push_back({pairKey(s, std::int32_t(m)), t});
-                }
-            }
+            const Real margin = skin + (moved.empty() ? 0 : moved[std::size_t(i)]);
+            appendMeshCandidates(m, grid, i, margin, scratch[thread], found[thread]);
         });
     }
     std::vector<MeshCandidate> candidates;

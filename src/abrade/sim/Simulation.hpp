@@ -23,6 +23,8 @@
 
 namespace abrade {
 
+class TriangleGrid;
+
 /// Everything needed to add a rigid body; mass properties come from shape/ (voxels).
 struct BodyDescription {
     std::vector<Sphere> members;          ///< body frame, origin at the centroid
@@ -158,8 +160,12 @@ public:
     Real pairFriction(MaterialId a, MaterialId b) const { return pairParams(a, b).friction; }
     const ContactSet& sphereContacts() const { return m_sphereContacts; }
     const ContactSet& wallContacts() const { return m_wallContacts; }
-    /// Number of contact-list builds so far.
+    /// Number of full contact-list builds so far.
     std::int64_t buildCount() const { return m_buildCount; }
+    /// Number of partial rebuilds (the lists of a few fast bodies, the walls' lists, or both;
+    /// sim/PartialRebuild.cpp) by this process: a statistic, not part of the state (a
+    /// restored run counts from 0).
+    std::int64_t partialBuildCount() const { return m_partialBuildCount; }
     const SimulationSettings& settings() const { return m_settings; }
 
     /// Adds the whole engine state to `checkpoint` as sections "sim.*"
@@ -191,12 +197,54 @@ private:
     void buildContacts();
     /// From the candidate keys: the reduction layout and the active body lists.
     void indexContacts();
-    /// The largest and the second largest displacement of a body's members since the last
-    /// build, m (docs/engine.md, "Verlet skin").
+    /// The square of the largest displacement of body i's members since its lists were last
+    /// built, m² (docs/engine.md, "Verlet skin").
+    Real squaredDisplacementSinceBuild(std::int64_t i) const;
+    /// The largest and the second largest of those displacements, m.
     std::pair<Real, Real> largestDisplacementsSinceBuild() const;
+    /// The largest travel of a plane or mesh vertex since the last full build, m.
+    Real wallTravelSinceBuild() const;
+    /// Rebuilds the lists of the few bodies that moved far more than the others, or the
+    /// walls' lists, or both, if that leaves the others enough skin; returns false when a
+    /// full build is needed instead (sim/PartialRebuild.cpp).
+    bool rebuildPartly(Real walls);
+    /// Scratch of appendMemberPairs: the members of each body near the other.
+    struct MemberScratch {
+        std::vector<SphereId> nearA, nearB;
+    };
+    /// Appends the keys of the member pairs of bodies i < j closer than `margin` (their
+    /// bounding spheres, grown by it, must overlap). Members must be placed.
+    void appendMemberPairs(std::int32_t i, std::int32_t j, Real margin, MemberScratch& scratch,
+                           std::vector<std::uint64_t>& out) const;
+    /// Appends the (sphere, plane) keys of body i's members closer than `margin` to a plane.
+    void appendPlaneCandidates(std::size_t i, Real margin, std::vector<std::uint64_t>& out) const;
+    /// The plane and mesh candidates of every body, margins as for buildMeshContacts; the
+    /// walls' travel counts from now.
+    void rebuildWallContacts(std::span<const Real> moved);
+    /// Keeps the frictional work of a sphere pair dropped from the list (m_droppedWork).
+    void keepFrictionalWork(std::uint64_t key, const ShearHistory& history);
     void updateTimeStep();
     // Mesh walls (sim/MeshWallStage.cpp).
-    void buildMeshContacts();
+    /// The mesh candidates of every body, body i's searched with margin skin + moved[i] (the
+    /// skin alone if `moved` is empty); the meshes' travel counts from now.
+    void buildMeshContacts(std::span<const Real> moved);
+    /// Scratch of appendMeshCandidates: the triangles near a body, their bounding spheres
+    /// and normals as plain arrays, and which of them are near the member at hand.
+    struct MeshScratch {
+        std::vector<std::int32_t> triangles;
+        std::vector<Real> cx, cy, cz, radius, nx, ny, nz;
+        std::vector<std::uint8_t> near;
+        void resize(std::size_t n) {
+            for (std::vector<Real>* a : {&cx, &cy, &cz, &radius, &nx, &ny, &nz})
+                a->resize(n);
+            near.resize(n);
+        }
+    };
+    /// Appends the candidate triangles of body i's members closer than `margin` to mesh
+    /// `mesh`, whose triangles `grid` holds.
+    void appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid, std::int64_t body,
+                              Real margin, MeshScratch& scratch,
+                              std::vector<MeshCandidate>& out) const;
     void computeMeshContactForces();
     void reduceMeshForces();
     void moveMeshWalls();
@@ -252,6 +300,7 @@ private:
     Real m_time = 0;
     std::int64_t m_stepCount = 0;
     std::int64_t m_buildCount = 0;
+    std::int64_t m_partialBuildCount = 0;
     bool m_prepared = false;
     bool m_bodiesReshaped = false; ///< by wear since the last step: the skin is checked first
 };

@@ -34,7 +34,7 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1816, "Simulation changed");
+static_assert(sizeof(Simulation) == 1824, "Simulation changed");
 #endif
 
 namespace {
@@ -271,7 +271,8 @@ struct SimulationCheckpoint {
         visit("sim.mesh-contacts", [&](auto& a) { meshContactFields(a, meshArrays); });
         // The rest is derived from the above by indexContacts() and the rebuilds in
         // restore(), or is scratch that a build or a step overwrites before reading it
-        // (grid, bound arrays, partition buffers, wall loads).
+        // (grid, bound arrays, partition buffers, wall loads), or the count of this
+        // process's fast-body rebuilds (a statistic).
         visit("sim.clock", [&](auto& a) {
             a(sim.m_dt);
             a(sim.m_time);

@@ -107,11 +107,15 @@ TEST(TriangleGrid, PlaneDistanceIsALowerBoundOfTheTriangleDistance) {
                     2 * grid.boundRadius(id) * Vec3(unit(random), unit(random), unit(random));
                 const TriangleClosestPoint p = closestPointOnTriangle(x, a, b, c);
                 const Real distance = (x - p.point).norm();
-                EXPECT_LE(grid.planeDistance(id, x), distance * (1 + 1e-12) + 1e-15)
+                // The distance to the triangle's plane (through its centroid, the centre of
+                // its bounding sphere) bounds the distance to the triangle from below.
+                const Real planeDistance =
+                    std::abs(grid.planeNormal(id).dot(x - grid.boundCentre(id)));
+                EXPECT_LE(planeDistance, distance * (1 + 1e-12) + 1e-15)
                     << m.name << " triangle " << t;
                 // Over the face the two are the same.
                 if (p.region == TriangleRegion::Face) {
-                    EXPECT_NEAR(grid.planeDistance(id, x), distance, 1e-12 * (1 + distance));
+                    EXPECT_NEAR(planeDistance, distance, 1e-12 * (1 + distance));
                     ++equal;
                 }
             }

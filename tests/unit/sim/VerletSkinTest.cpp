@@ -4,6 +4,7 @@
 
 #include "abrade/shape/UnionMassProperties.hpp"
 #include "abrade/sim/Simulation.hpp"
+#include "support/SimulationFixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,16 +15,8 @@
 namespace abrade {
 namespace {
 
-Material granite() {
-    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
-}
-
-SimulationSettings fixedSkinAndStep(Real skin, Real dt) {
-    SimulationSettings settings;
-    settings.skin = skin;
-    settings.fixedTimeStep = dt;
-    return settings;
-}
+using test::fixedSkinAndStep;
+using test::granite;
 
 TEST(VerletSkin, DefaultIsATenthOfTheMedianSphereRadius) {
     Simulation sim(SimulationSettings{});
@@ -53,30 +46,17 @@ TEST(VerletSkin, SetSkinRejectsBadValuesAndWidensTheCandidateList) {
     EXPECT_EQ(sim.sphereContacts().size(), 1u);
 }
 
-// Three lone spheres far apart, of which `movers` move at 1 m/s (1 µm a step) against a 1 mm
-// skin: the builds of 10 000 steps after the first.
-std::int64_t buildsWithMovers(int movers) {
-    Simulation sim(fixedSkinAndStep(1e-3, 1e-6));
-    const MaterialId m = sim.addMaterial(granite());
-    for (int i = 0; i < 3; ++i) {
-        const BodyId b = sim.addSphere(Vec3(i * 1.0, 0, 0), 0.01, m);
-        if (i < movers) sim.setMotion(b, Motion::Prescribed, Vec3(0, 1, 0));
-    }
-    sim.step();
-    const std::int64_t first = sim.buildCount();
-    sim.run(10000);
-    return sim.buildCount() - first;
-}
-
 // Two spheres of different bodies close their gap by at most the sum of their moves: one loose
 // body moving alone needs a build only after a whole skin (10 mm in all: 9 or 10 builds), not
-// after half of one; two moving together, after half a skin each (19 or 20).
+// after half of one; two moving together, after half a skin each (19 or 20). Three spheres in
+// all: every build is full (sim/PartialRebuild.cpp).
 TEST(VerletSkin, ABuildComesWhenTheTwoLargestMovesSumToTheSkin) {
-    const std::int64_t one = buildsWithMovers(1), two = buildsWithMovers(2);
-    EXPECT_GE(one, 9);
-    EXPECT_LE(one, 10);
-    EXPECT_GE(two, 19);
-    EXPECT_LE(two, 20);
+    const test::BuildCounts one = test::buildsWithMovers(3, 1), two = test::buildsWithMovers(3, 2);
+    EXPECT_GE(one.full, 9);
+    EXPECT_LE(one.full, 10);
+    EXPECT_GE(two.full, 19);
+    EXPECT_LE(two.full, 20);
+    EXPECT_EQ(one.partial + two.partial, 0);
 }
 
 // A fixed two-member clump and a fixed lone sphere 2 mm beyond member 1, against a 1 mm skin:
