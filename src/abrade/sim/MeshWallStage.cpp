@@ -194,7 +194,8 @@ void Simulation::computeMeshContactForces() {
             }
             m_meshContacts.closeGroup(group, load);
         }
-    });
+    },
+    /*serialBelow=*/2); // a chunk of 64 groups is worth a thread
 }
 
 void Simulation::reduceMeshForces() {
