@@ -36,13 +36,16 @@ void matchContactHistory(std::span<const MeshWallContact> previous,
 void MeshContactList::rebuild(std::span<const MeshCandidate> sorted, std::size_t nSpheres) {
     std::vector<std::uint64_t> keys;
     std::vector<std::int32_t> candidateStart{0}, candidates;
+    std::vector<Real> clearance;
     candidates.reserve(sorted.size());
     for (std::size_t i = 0; i < sorted.size(); ++i) {
         if (i == 0 || sorted[i].key != sorted[i - 1].key) {
             if (i > 0) candidateStart.push_back(std::int32_t(candidates.size()));
             keys.push_back(sorted[i].key);
+            clearance.push_back(sorted[i].clearance);
         }
         candidates.push_back(sorted[i].triangle);
+        clearance.back() = std::min(clearance.back(), sorted[i].clearance);
     }
     if (!sorted.empty()) candidateStart.push_back(std::int32_t(candidates.size()));
 
@@ -72,6 +75,7 @@ void MeshContactList::rebuild(std::span<const MeshCandidate> sorted, std::size_t
     m_keys = std::move(keys);
     m_candidateStart = std::move(candidateStart);
     m_candidates = std::move(candidates);
+    m_clearance = std::move(clearance);
     m_chunks = std::move(newChunks);
     m_end = std::move(end);
     m_previousEnd.assign(m_end.size(), 0);
@@ -82,6 +86,11 @@ std::span<const std::int32_t> MeshContactList::candidates(std::int32_t g) const 
     const std::size_t begin = std::size_t(m_candidateStart[std::size_t(g)]);
     const std::size_t end = std::size_t(m_candidateStart[std::size_t(g) + 1]);
     return {m_candidates.data() + begin, end - begin};
+}
+
+void MeshContactList::appendCandidates(std::int32_t g, std::vector<MeshCandidate>& out) const {
+    for (const std::int32_t t : candidates(g))
+        out.push_back({m_keys[std::size_t(g)], t, m_clearance[std::size_t(g)]});
 }
 
 std::int32_t MeshContactList::chunkEnd(std::int32_t c) const {

@@ -11,6 +11,7 @@
 #include "abrade/law/HertzMindlin.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,11 @@ namespace abrade {
 struct MeshCandidate {
     std::uint64_t key;     ///< pairKey(sphere, mesh)
     std::int32_t triangle; ///< triangle of that mesh
+    /// A lower bound, m, of the gap between the sphere's surface and the triangle once the
+    /// sphere's body has moved by d_b since its last search and the mesh's vertices by at most
+    /// d_m since theirs: the pair cannot touch while d_b + d_m < clearance
+    /// (docs/engine.md, "Mesh walls"). −∞ where it is not known: never skipped.
+    Real clearance = -std::numeric_limits<Real>::infinity();
 
     /// By key, then triangle: the order of the groups and of their candidate lists.
     friend bool operator<(const MeshCandidate& x, const MeshCandidate& y) {
@@ -82,6 +88,13 @@ public:
     MeshId mesh(std::int32_t g) const { return keySecond(m_keys[std::size_t(g)]); }
     /// Candidate triangles of group g, ascending.
     std::span<const std::int32_t> candidates(std::int32_t g) const;
+    /// The least clearance of group g's candidates (MeshCandidate::clearance): while its
+    /// sphere's body and its mesh have moved less than this in all since their searches, the
+    /// group has no contact and its narrow phase can be skipped.
+    Real clearance(std::int32_t g) const { return m_clearance[std::size_t(g)]; }
+    /// Appends group g's candidates to `out`, each with the group's clearance, so that a
+    /// rebuild from them keeps the group as it is.
+    void appendCandidates(std::int32_t g, std::vector<MeshCandidate>& out) const;
     /// The groups of sphere s are [firstGroup(s), endGroup(s)).
     std::int32_t firstGroup(SphereId s) const { return m_sphereStart[std::size_t(s)]; }
     /// See firstGroup.
@@ -148,6 +161,7 @@ private:
     /// CSR: candidates of group g are m_candidates[m_candidateStart[g] .. [g + 1]).
     std::vector<std::int32_t> m_candidateStart{0};
     std::vector<std::int32_t> m_candidates;
+    std::vector<Real> m_clearance;              ///< per group
     std::vector<std::int32_t> m_sphereStart{0}; ///< CSR over spheres: their groups
     std::vector<Accumulator> m_loads;           ///< per group, this step
     std::vector<Chunk> m_chunks;

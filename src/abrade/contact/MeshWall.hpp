@@ -28,6 +28,9 @@ struct MeshWall {
     Vec3 force = Vec3::Zero();         ///< total force of the particles on the mesh this step, N
     std::vector<Vec3> verticesAtBuild; ///< vertex positions at the last contact-list build, m
     Real displacementSinceBuild = 0;   ///< largest vertex displacement since that build, m
+    /// Each vertex's squared displacement since that build, m² (derived from the two
+    /// position lists: not saved in checkpoints).
+    std::vector<Real> squaredTravelSinceBuild;
 };
 
 } // namespace abrade

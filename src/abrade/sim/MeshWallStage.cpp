@@ -15,6 +15,14 @@
 
 namespace abrade {
 
+namespace {
+
+// Relative roundoff allowed for in a candidate's clearance, times the coordinates' magnitude:
+// the distances and displacements it is compared with carry about 1e-16 of it.
+constexpr Real kClearanceRoundoff = 1e-10;
+
+} // namespace
+
 MeshId Simulation::addMesh(TriangleMesh mesh, MaterialId material) {
     if (material < 0 || std::size_t(material) >= m_materials.size())
         throw std::invalid_argument("unknown material id");
@@ -28,6 +36,7 @@ MeshId Simulation::addMesh(TriangleMesh mesh, MaterialId material) {
     wall.vertexVelocities.assign(n, Vec3::Zero());
     wall.vertexForces.assign(n, Vec3::Zero());
     wall.verticesAtBuild = mesh.vertices;
+    wall.squaredTravelSinceBuild.assign(n, 0);
     wall.mesh = std::move(mesh);
     m_meshes.push_back(std::move(wall));
     m_prepared = false;
@@ -81,6 +90,9 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
     const Real *rt = scratch.radius.data(), *nx = scratch.nx.data(), *ny = scratch.ny.data(),
                *nz = scratch.nz.data();
     std::uint8_t* near = scratch.near.data();
+    // The margin beyond the skin is the travel that is not reset by this search (the body's
+    // since its own search, or the walls' since theirs), so it comes off the clearance.
+    const Real notReset = margin - m_settings.skin;
     const SphereId first = m_bodies.firstSphere[body];
     for (SphereId s = first; s < first + m_bodies.sphereCount[body]; ++s) {
         const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
@@ -105,8 +117,11 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
             const TriangleClosestPoint closest = closestPointOnTriangle(
                 g.position, wall.vertices[std::size_t(tri[0])], wall.vertices[std::size_t(tri[1])],
                 wall.vertices[std::size_t(tri[2])]);
-            if ((g.position - closest.point).squaredNorm() < reach * reach)
-                out.push_back({pairKey(s, std::int32_t(mesh)), t});
+            const Real dist2 = (g.position - closest.point).squaredNorm();
+            if (!(dist2 < reach * reach)) continue;
+            const Real roundoff = kClearanceRoundoff * (g.position.cwiseAbs().sum() + g.radius);
+            out.push_back({pairKey(s, std::int32_t(mesh)), t,
+                           std::sqrt(dist2) - g.radius - notReset - roundoff});
         }
     }
 }
@@ -138,6 +153,7 @@ void Simulation::buildMeshContacts(std::span<const Real> moved) {
     for (MeshWall& wall : m_meshes) {
         wall.verticesAtBuild = wall.mesh.vertices;
         wall.displacementSinceBuild = 0;
+        std::fill(wall.squaredTravelSinceBuild.begin(), wall.squaredTravelSinceBuild.end(), 0);
     }
 }
 
@@ -150,16 +166,35 @@ void Simulation::computeMeshContactForces() {
         const std::int32_t chunk = std::int32_t(c);
         std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
         std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
+        BodyId body = -1;
+        Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
         for (std::int32_t group = m_meshContacts.chunkBegin(chunk);
              group < m_meshContacts.chunkEnd(chunk); ++group) {
             const SphereId s = m_meshContacts.sphere(group);
             const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+            if (m_spheres.body[std::size_t(s)] != body) {
+                body = m_spheres.body[std::size_t(s)];
+                bodyTravel = std::sqrt(squaredDisplacementSinceBuild(body));
+            }
+            // Out of reach of every candidate since the search: no contact, and the narrow
+            // phase would find none (docs/engine.md, "Mesh walls"). A point of a triangle
+            // has moved at most as far as the farthest of its corners.
+            const std::span<const std::int32_t> candidates = m_meshContacts.candidates(group);
+            Real meshTravel2 = 0;
+            for (const std::int32_t t : candidates)
+                for (const std::int32_t v : wall.mesh.triangles[std::size_t(t)])
+                    meshTravel2 =
+                        std::max(meshTravel2, wall.squaredTravelSinceBuild[std::size_t(v)]);
+            if (m_meshContacts.clearance(group) > bodyTravel + std::sqrt(meshTravel2)) {
+                m_meshContacts.closeGroup(group, Accumulator{});
+                continue;
+            }
             const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
             const SphereMotion& motion = m_spheres.motion[std::size_t(s)];
             const PairParams& pair = pairParams(wall.material, m_spheres.material[std::size_t(s)]);
             geometry.clear();
-            sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius,
-                               m_meshContacts.candidates(group), geometry);
+            sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius, candidates,
+                               geometry);
             const std::span<const MeshWallContact> previous =
                 m_meshContacts.previousContacts(group);
             matchContactHistory(previous, geometry, source);
@@ -222,7 +257,8 @@ void Simulation::moveMeshWalls() {
         Real largest2 = 0;
         for (std::size_t v = 0; v < x.size(); ++v) {
             x[v] += wall.vertexVelocities[v] * dt;
-            largest2 = std::max(largest2, (x[v] - wall.verticesAtBuild[v]).squaredNorm());
+            wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
+            largest2 = std::max(largest2, wall.squaredTravelSinceBuild[v]);
         }
         wall.displacementSinceBuild = std::sqrt(largest2);
     }

@@ -109,11 +109,9 @@ bool Simulation::rebuildPartly(Real walls) {
         m_wallContacts.rebuild(std::move(wallKeys));
         if (!m_meshes.empty()) {
             std::vector<MeshCandidate> candidates;
-            for (std::int32_t g = 0; g < m_meshContacts.groupCount(); ++g) {
-                if (ofFastBody(m_meshContacts.sphere(g))) continue;
-                for (std::int32_t t : m_meshContacts.candidates(g))
-                    candidates.push_back({m_meshContacts.groupKeys()[std::size_t(g)], t});
-            }
+            for (std::int32_t g = 0; g < m_meshContacts.groupCount(); ++g)
+                if (!ofFastBody(m_meshContacts.sphere(g)))
+                    m_meshContacts.appendCandidates(g, candidates);
             TriangleGrid grid;
             MeshScratch scratch;
             for (std::size_t m = 0; m < m_meshes.size(); ++m) {

@@ -27,14 +27,16 @@ static_assert(sizeof(ForcePartitions::Accumulator) == 6 * sizeof(Real));
 static_assert(sizeof(BodyStore) == 22 * sizeof(std::vector<Real>), "BodyStore changed");
 static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore changed");
 static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
-static_assert(sizeof(MeshContactList) == 8 * sizeof(std::vector<Real>), "MeshContactList changed");
+// MeshContactList's clearances are not saved: refill leaves them unknown (no group skipped
+// until the next search), which changes the cost of the steps after a resume, not their results.
+static_assert(sizeof(MeshContactList) == 9 * sizeof(std::vector<Real>), "MeshContactList changed");
 #if defined(__GLIBCXX__) && defined(__x86_64__)
 static_assert(sizeof(SimulationSettings) == 88, "SimulationSettings changed");
 static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
-static_assert(sizeof(MeshWall) == 336, "MeshWall changed");
+static_assert(sizeof(MeshWall) == 360, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1824, "Simulation changed");
+static_assert(sizeof(Simulation) == 1848, "Simulation changed");
 #endif
 
 namespace {
@@ -410,6 +412,10 @@ Simulation Simulation::restore(const CheckpointReader& checkpoint, int threads) 
         } catch (const InputError& error) {
             checkpoint.section("sim.meshes").fail(error.what());
         }
+        wall.squaredTravelSinceBuild.resize(wall.mesh.vertices.size());
+        for (std::size_t v = 0; v < wall.mesh.vertices.size(); ++v)
+            wall.squaredTravelSinceBuild[v] =
+                (wall.mesh.vertices[v] - wall.verticesAtBuild[v]).squaredNorm();
     }
     // A set rebuilt from its own keys carries every history and output (a sorted merge with
     // itself) and splits the keys into first and second, as the build did.
