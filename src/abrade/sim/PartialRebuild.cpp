@@ -62,7 +62,6 @@ bool Simulation::rebuildPartly(Real walls) {
     std::vector<std::uint8_t> isFast(n, 0);
     for (std::int32_t i : fastBodies)
         isFast[std::size_t(i)] = 1;
-    auto ofFastBody = [&](SphereId s) { return isFast[std::size_t(m_spheres.body[s])] != 0; };
     // The fast bodies start afresh now; each other body j has moved by moved[j] since its own
     // last search, and two spheres close their gap by at most the sum of their bodies' moves.
     // A pair searched now with margin skin + moved[j] therefore holds every pair that can
@@ -72,57 +71,11 @@ bool Simulation::rebuildPartly(Real walls) {
     for (std::int32_t i : fastBodies)
         moved[std::size_t(i)] = 0;
     placeAllMembers();
-
-    if (!fastBodies.empty()) {
-        std::vector<std::uint64_t> keys;
-        for (std::uint64_t key : m_sphereContacts.keys)
-            if (!ofFastBody(keyFirst(key)) && !ofFastBody(keySecond(key))) keys.push_back(key);
-        MemberScratch scratch;
-        for (std::int32_t i : fastBodies)
-            for (std::int32_t j = 0; j < std::int32_t(n); ++j) {
-                if (j == i || (isFast[std::size_t(j)] && j < i)) continue; // each pair once
-                const Real margin = skin + moved[std::size_t(j)];
-                const Real reach = m_bodies.boundingRadius[i] + m_bodies.boundingRadius[j] + margin;
-                if ((m_bodies.position[j] - m_bodies.position[i]).squaredNorm() >= reach * reach)
-                    continue;
-                appendMemberPairs(std::min(i, j), std::max(i, j), margin, scratch, keys);
-            }
-        std::sort(keys.begin(), keys.end());
-        m_droppedWork.resize(m_spheres.size(), 0);
-        m_sphereContacts.rebuild(std::move(keys), [this](std::uint64_t key, const ShearHistory& h) {
-            keepFrictionalWork(key, h);
-        });
-    }
-
-    if (!keepWalls) {
+    if (!fastBodies.empty()) rebuildFastBodyPairs(fastBodies, isFast, moved);
+    if (!keepWalls)
         rebuildWallContacts(moved);
-    } else if (!fastBodies.empty()) {
-        // The walls keep their lists and their travel since the last full build; a fast
-        // body's candidates are searched with that travel added, which covers it.
-        const Real margin = skin + walls;
-        std::vector<std::uint64_t> wallKeys;
-        for (std::uint64_t key : m_wallContacts.keys)
-            if (!ofFastBody(keyFirst(key))) wallKeys.push_back(key);
-        for (std::int32_t i : fastBodies)
-            appendPlaneCandidates(std::size_t(i), margin, wallKeys);
-        std::sort(wallKeys.begin(), wallKeys.end());
-        m_wallContacts.rebuild(std::move(wallKeys));
-        if (!m_meshes.empty()) {
-            std::vector<MeshCandidate> candidates;
-            for (std::int32_t g = 0; g < m_meshContacts.groupCount(); ++g)
-                if (!ofFastBody(m_meshContacts.sphere(g)))
-                    m_meshContacts.appendCandidates(g, candidates);
-            TriangleGrid grid;
-            MeshScratch scratch;
-            for (std::size_t m = 0; m < m_meshes.size(); ++m) {
-                grid.build(m_meshes[m].mesh);
-                for (std::int32_t i : fastBodies)
-                    appendMeshCandidates(m, grid, i, margin, scratch, candidates);
-            }
-            std::sort(candidates.begin(), candidates.end());
-            m_meshContacts.rebuild(candidates, m_spheres.size());
-        }
-    }
+    else // with fast bodies: the choice above keeps the walls' lists only for them
+        rebuildFastBodyWallCandidates(fastBodies, isFast, walls);
 
     indexContacts();
     for (std::int32_t i : fastBodies) {
@@ -132,6 +85,59 @@ bool Simulation::rebuildPartly(Real walls) {
     }
     ++m_partialBuildCount;
     return true;
+}
+
+void Simulation::rebuildFastBodyPairs(std::span<const std::int32_t> fastBodies,
+                                      std::span<const std::uint8_t> isFast,
+                                      std::span<const Real> moved) {
+    const Real skin = m_settings.skin;
+    auto ofFastBody = [&](SphereId s) { return isFast[std::size_t(m_spheres.body[s])] != 0; };
+    std::vector<std::uint64_t> keys;
+    for (std::uint64_t key : m_sphereContacts.keys)
+        if (!ofFastBody(keyFirst(key)) && !ofFastBody(keySecond(key))) keys.push_back(key);
+    MemberScratch scratch;
+    for (std::int32_t i : fastBodies)
+        for (std::int32_t j = 0; j < std::int32_t(m_bodies.size()); ++j) {
+            if (j == i || (isFast[std::size_t(j)] && j < i)) continue; // each pair once
+            const Real margin = skin + moved[std::size_t(j)];
+            const Real reach = m_bodies.boundingRadius[i] + m_bodies.boundingRadius[j] + margin;
+            if ((m_bodies.position[j] - m_bodies.position[i]).squaredNorm() >= reach * reach)
+                continue;
+            appendMemberPairs(std::min(i, j), std::max(i, j), margin, scratch, keys);
+        }
+    std::sort(keys.begin(), keys.end());
+    m_droppedWork.resize(m_spheres.size(), 0);
+    m_sphereContacts.rebuild(std::move(keys), [this](std::uint64_t key, const ShearHistory& h) {
+        keepFrictionalWork(key, h);
+    });
+}
+
+void Simulation::rebuildFastBodyWallCandidates(std::span<const std::int32_t> fastBodies,
+                                               std::span<const std::uint8_t> isFast, Real walls) {
+    // The walls keep their lists and their travel since their last search; a fast body's
+    // candidates are searched with that travel added, which covers it.
+    const Real margin = m_settings.skin + walls;
+    auto ofFastBody = [&](SphereId s) { return isFast[std::size_t(m_spheres.body[s])] != 0; };
+    std::vector<std::uint64_t> planeKeys;
+    for (std::uint64_t key : m_wallContacts.keys)
+        if (!ofFastBody(keyFirst(key))) planeKeys.push_back(key);
+    for (std::int32_t i : fastBodies)
+        appendPlaneCandidates(std::size_t(i), margin, planeKeys);
+    std::sort(planeKeys.begin(), planeKeys.end());
+    m_wallContacts.rebuild(std::move(planeKeys));
+    if (m_meshes.empty()) return;
+    std::vector<MeshCandidate> candidates;
+    for (std::int32_t g = 0; g < m_meshContacts.groupCount(); ++g)
+        if (!ofFastBody(m_meshContacts.sphere(g))) m_meshContacts.appendCandidates(g, candidates);
+    TriangleGrid grid;
+    MeshScratch scratch;
+    for (std::size_t m = 0; m < m_meshes.size(); ++m) {
+        grid.build(m_meshes[m].mesh);
+        for (std::int32_t i : fastBodies)
+            appendMeshCandidates(m, grid, i, margin, scratch, candidates);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    m_meshContacts.rebuild(candidates, m_spheres.size());
 }
 
 } // namespace abrade

@@ -208,6 +208,14 @@ private:
     /// walls' lists, or both, if that leaves the others enough skin; returns false when a
     /// full build is needed instead (sim/PartialRebuild.cpp).
     bool rebuildPartly(Real walls);
+    /// The sphere pairs of `fastBodies` (ascending; isFast[i] flags them) searched anew, with
+    /// body j's margin skin + moved[j]; the other pairs kept.
+    void rebuildFastBodyPairs(std::span<const std::int32_t> fastBodies,
+                              std::span<const std::uint8_t> isFast, std::span<const Real> moved);
+    /// The plane and mesh candidates of `fastBodies` searched anew with margin skin + walls
+    /// (the walls' travel since their search); the other bodies' kept.
+    void rebuildFastBodyWallCandidates(std::span<const std::int32_t> fastBodies,
+                                       std::span<const std::uint8_t> isFast, Real walls);
     /// Scratch of appendMemberPairs: the members of each body near the other.
     struct MemberScratch {
         std::vector<SphereId> nearA, nearB;
