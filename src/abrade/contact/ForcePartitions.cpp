@@ -8,14 +8,15 @@ namespace abrade {
 
 void ForcePartitions::build(std::span<const std::uint64_t> keys, std::size_t nSpheres) {
     const std::int32_t nPairs = std::int32_t(keys.size());
-    const std::int32_t parts = (nPairs + kPairsPerPartition - 1) / kPairsPerPartition;
+    const std::int32_t size = pairsPerPartition(nPairs);
+    const std::int32_t parts = (nPairs + size - 1) / size;
     m_firstPair.resize(parts + 1);
     m_bufferStart.assign(parts + 1, 0);
     m_pairSlots.resize(keys.size());
     std::vector<std::vector<std::int32_t>> touched(parts);
     for (std::int32_t p = 0; p < parts; ++p) {
-        const std::int32_t first = p * kPairsPerPartition;
-        const std::int32_t end = std::min(nPairs, first + kPairsPerPartition);
+        const std::int32_t first = p * size;
+        const std::int32_t end = std::min(nPairs, first + size);
         m_firstPair[p] = first;
         std::vector<std::int32_t>& spheres = touched[p];
         for (std::int32_t k = first; k < end; ++k) {

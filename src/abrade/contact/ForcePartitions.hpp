@@ -1,7 +1,7 @@
 #pragma once
 /// Force buffers for the deterministic reduction of pair forces onto spheres.
 ///
-/// The sorted pair list is cut into partitions of kPairsPerPartition consecutive pairs,
+/// The sorted pair list is cut into partitions of consecutive pairs (pairsPerPartition),
 /// a number that depends on the list only, never on the thread count. Each partition
 /// scatters the forces of its pairs into its own compact buffer (one slot per distinct
 /// sphere its pairs touch); threads take whole partitions. A sphere's force is then the
@@ -11,6 +11,7 @@
 
 #include "abrade/core/Types.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -26,7 +27,13 @@ public:
         Vec3 torque = Vec3::Zero();
     };
 
-    static constexpr std::int32_t kPairsPerPartition = 2048;
+    /// Pairs per partition for a list of nPairs: at most 2048, which keeps a partition's
+    /// buffer in the cache, but fewer in a short list so that it has about 8 partitions for
+    /// the threads to share evenly; no fewer than 256, as a sphere with slots in more
+    /// partitions costs its gather more.
+    static std::int32_t pairsPerPartition(std::int32_t nPairs) {
+        return std::clamp(nPairs / 8, std::int32_t(256), std::int32_t(2048));
+    }
 
     /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres.
     void build(std::span<const std::uint64_t> keys, std::size_t nSpheres);
