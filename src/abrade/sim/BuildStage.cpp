@@ -41,10 +41,12 @@ Real Simulation::squaredDisplacementSinceBuild(std::int64_t i) const {
     return d * d;
 }
 
-std::pair<Real, Real> Simulation::largestDisplacementsSinceBuild() const {
+std::pair<Real, Real> Simulation::measureTravelSinceSearch() {
+    m_squaredTravel.resize(m_bodies.size());
     const LargestTwo largest2 =
-        parallelLargestTwo(m_settings.threads, std::int64_t(m_bodies.size()),
-                           [&](std::int64_t i) { return squaredDisplacementSinceBuild(i); });
+        parallelLargestTwo(m_settings.threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
+            return m_squaredTravel[std::size_t(i)] = squaredDisplacementSinceBuild(i);
+        });
     return {std::sqrt(largest2.first), std::sqrt(largest2.second)};
 }
 
@@ -56,7 +58,7 @@ Real Simulation::wallTravelSinceBuild() const {
 }
 
 void Simulation::rebuildContactsIfNeeded() {
-    const auto [largest, second] = largestDisplacementsSinceBuild();
+    const auto [largest, second] = measureTravelSinceSearch();
     const Real walls = wallTravelSinceBuild();
     // Two spheres of different bodies close their gap by at most the sum of the two largest
     // body displacements (not twice the largest: a loose stone rattling at the platens'
@@ -170,6 +172,7 @@ void Simulation::buildContacts() {
     m_bodies.positionAtBuild = m_bodies.position;
     m_bodies.orientationAtBuild = m_bodies.orientation;
     std::fill(m_bodies.reshapeSinceBuild.begin(), m_bodies.reshapeSinceBuild.end(), Real(0));
+    m_squaredTravel.assign(m_bodies.size(), 0);
     ++m_buildCount;
 }
 

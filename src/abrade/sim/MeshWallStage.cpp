@@ -174,7 +174,7 @@ void Simulation::computeMeshContactForces() {
             const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
             if (m_spheres.body[std::size_t(s)] != body) {
                 body = m_spheres.body[std::size_t(s)];
-                bodyTravel = std::sqrt(squaredDisplacementSinceBuild(body));
+                bodyTravel = std::sqrt(m_squaredTravel[std::size_t(body)]);
             }
             // Out of reach of every candidate since the search: no contact, and the narrow
             // phase would find none (docs/engine.md, "Mesh walls"). A point of a triangle

@@ -30,9 +30,10 @@ bool Simulation::rebuildPartly(Real walls) {
     const Real skin = m_settings.skin;
     const std::size_t n = m_bodies.size();
     if (n <= kMaxFastBodies + 1) return false; // a full build is as cheap
+    // As the Verlet test has just measured them.
     std::vector<Real> moved(n);
     for (std::size_t i = 0; i < n; ++i)
-        moved[i] = std::sqrt(squaredDisplacementSinceBuild(std::int64_t(i)));
+        moved[i] = std::sqrt(m_squaredTravel[i]);
     // The bodies in order of decreasing displacement (ties by id: the choice is a function of
     // the state alone), as far as the choice goes.
     std::vector<std::int32_t> order(n);
@@ -82,6 +83,7 @@ bool Simulation::rebuildPartly(Real walls) {
         m_bodies.positionAtBuild[std::size_t(i)] = m_bodies.position[std::size_t(i)];
         m_bodies.orientationAtBuild[std::size_t(i)] = m_bodies.orientation[std::size_t(i)];
         m_bodies.reshapeSinceBuild[std::size_t(i)] = 0;
+        m_squaredTravel[std::size_t(i)] = 0;
     }
     ++m_partialBuildCount;
     return true;

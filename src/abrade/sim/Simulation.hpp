@@ -200,8 +200,9 @@ private:
     /// The square of the largest displacement of body i's members since its lists were last
     /// built, m² (docs/engine.md, "Verlet skin").
     Real squaredDisplacementSinceBuild(std::int64_t i) const;
-    /// The largest and the second largest of those displacements, m.
-    std::pair<Real, Real> largestDisplacementsSinceBuild() const;
+    /// Measures every body's squaredDisplacementSinceBuild into m_squaredTravel and returns
+    /// the largest and the second largest displacement, m.
+    std::pair<Real, Real> measureTravelSinceSearch();
     /// The largest travel of a plane or mesh vertex since the last full build, m.
     Real wallTravelSinceBuild() const;
     /// Rebuilds the lists of the few bodies that moved far more than the others, or the
@@ -309,6 +310,9 @@ private:
     std::int64_t m_stepCount = 0;
     std::int64_t m_buildCount = 0;
     std::int64_t m_partialBuildCount = 0;
+    /// Per body, squaredDisplacementSinceBuild as of the last Verlet test (or 0 since its
+    /// search), m², for the mesh stage and partial rebuilds: derived, measured by restore.
+    std::vector<Real> m_squaredTravel;
     bool m_prepared = false;
     bool m_bodiesReshaped = false; ///< by wear since the last step: the skin is checked first
 };

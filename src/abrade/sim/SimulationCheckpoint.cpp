@@ -36,7 +36,7 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 360, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-static_assert(sizeof(Simulation) == 1848, "Simulation changed");
+static_assert(sizeof(Simulation) == 1872, "Simulation changed");
 #endif
 
 namespace {
@@ -423,6 +423,7 @@ Simulation Simulation::restore(const CheckpointReader& checkpoint, int threads) 
         set->rebuild(std::vector<std::uint64_t>(set->keys));
     refill(sim.m_meshContacts, meshArrays, sim.m_spheres.size());
     sim.indexContacts();
+    sim.measureTravelSinceSearch(); // as the Verlet test at the end of the saved step did
     return sim;
 }
 
