@@ -67,6 +67,8 @@ target_compile_options(abrade_sanitized_engine PRIVATE -Wno-pass-failed)
 target_link_options(abrade_sanitized_engine PUBLIC ${ABRADE_SANITIZERS})
 target_precompile_headers(abrade_sanitized_engine PRIVATE <Eigen/Core> <Eigen/Geometry>
                                                           <fmt/format.h> <algorithm> <vector>)
+# In batches, as the release library (CMakeLists.txt).
+set_target_properties(abrade_sanitized_engine PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 set(ABRADE_UNIT ${PROJECT_SOURCE_DIR}/tests/unit)
 add_executable(abrade_sanitized_tests

@@ -274,7 +274,7 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
 }
 
 /// [output].
-TriaxialOutputConfig parseOutput(const TomlReader& root) {
+TriaxialOutputConfig parseTriaxialOutput(const TomlReader& root) {
     const TomlReader section =
         root.table("output", {"directory", "vtk", "vtk_interval", "checkpoint_interval"});
     TriaxialOutputConfig output;
@@ -332,7 +332,7 @@ TriaxialExperimentConfig parseTriaxialExperiment(std::string_view text,
     config.stages = parseStages(root);
     config.wear = parseWear(root);
     config.tests = parseTests(root, config.stages, config.wear);
-    config.output = parseOutput(root);
+    config.output = parseTriaxialOutput(root);
     return config;
 }
 

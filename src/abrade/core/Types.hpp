@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
 
 namespace abrade {
@@ -22,5 +23,10 @@ using BodyId = std::int32_t;
 using SphereId = std::int32_t;
 /// Index of a material in the material table.
 using MaterialId = std::int32_t;
+
+/// A non-negative 32-bit id (of a vertex, a triangle, a sphere...) as a container index.
+constexpr std::size_t asIndex(std::int32_t i) {
+    return static_cast<std::size_t>(i);
+}
 
 } // namespace abrade

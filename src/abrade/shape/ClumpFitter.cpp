@@ -34,10 +34,6 @@ constexpr Real kRayStartFraction = 1e-9;
 // one of the triangles that share it despite round-off.
 constexpr Real kBarycentricSlack = 1e-9;
 
-std::size_t index(std::int32_t i) {
-    return static_cast<std::size_t>(i);
-}
-
 void validate(const ClumpFitOptions& o) {
     if (o.targetSpheres < 1) {
         throw InputError(
@@ -69,10 +65,11 @@ void validate(const ClumpFitOptions& o) {
 std::vector<Vec3> inwardNormals(const TriangleMesh& mesh) {
     std::vector<Vec3> normals(mesh.vertices.size(), Vec3::Zero());
     for (const auto& tri : mesh.triangles) {
-        const Vec3 cross = triangleCross(mesh.vertices[index(tri[0])], mesh.vertices[index(tri[1])],
-                                         mesh.vertices[index(tri[2])]);
+        const Vec3 cross =
+            triangleCross(mesh.vertices[asIndex(tri[0])], mesh.vertices[asIndex(tri[1])],
+                          mesh.vertices[asIndex(tri[2])]);
         for (const std::int32_t v : tri)
-            normals[index(v)] -= cross;
+            normals[asIndex(v)] -= cross;
     }
     for (Vec3& n : normals) {
         const Real length = n.norm();
@@ -99,9 +96,9 @@ Real tangentRadius(const std::vector<Vec3>& vertices, const Vec3& p, const Vec3&
 Real rayExit(const TriangleMesh& mesh, const Vec3& p, const Vec3& n, Real tMin) {
     Real best = kInfinity;
     for (const auto& tri : mesh.triangles) {
-        const Vec3& a = mesh.vertices[index(tri[0])];
-        const Vec3 e1 = mesh.vertices[index(tri[1])] - a;
-        const Vec3 e2 = mesh.vertices[index(tri[2])] - a;
+        const Vec3& a = mesh.vertices[asIndex(tri[0])];
+        const Vec3 e1 = mesh.vertices[asIndex(tri[1])] - a;
+        const Vec3 e2 = mesh.vertices[asIndex(tri[2])] - a;
         const Vec3 h = n.cross(e2);
         const Real det = e1.dot(h);
         if (det == 0) continue; // ray parallel to the triangle's plane

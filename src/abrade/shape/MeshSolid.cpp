@@ -18,10 +18,6 @@ namespace {
     throw InputError(fmt::format("{}: {}", source, what));
 }
 
-std::size_t index(std::int32_t i) {
-    return static_cast<std::size_t>(i);
-}
-
 void checkVerticesAndTriangles(const TriangleMesh& mesh, std::string_view source) {
     if (mesh.triangles.empty())
         fail(source, "the mesh has no triangles: expected a closed surface");
@@ -49,9 +45,9 @@ void checkVerticesAndTriangles(const TriangleMesh& mesh, std::string_view source
                                          t, tri[k], tri[0], tri[1], tri[2]));
             }
         }
-        const Vec3& a = mesh.vertices[index(tri[0])];
-        const Vec3& b = mesh.vertices[index(tri[1])];
-        const Vec3& c = mesh.vertices[index(tri[2])];
+        const Vec3& a = mesh.vertices[asIndex(tri[0])];
+        const Vec3& b = mesh.vertices[asIndex(tri[1])];
+        const Vec3& c = mesh.vertices[asIndex(tri[2])];
         const Real longest2 =
             std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
         if (triangleCross(a, b, c).norm() <= kDegenerateTriangleRelativeArea * longest2) {
@@ -65,7 +61,7 @@ void checkVerticesAndTriangles(const TriangleMesh& mesh, std::string_view source
 /// Which way triangle t runs along edge e: +1 from the smaller vertex to the larger.
 int direction(const TriangleMesh& mesh, const MeshTopology& topology, std::int32_t t,
               std::int32_t e) {
-    const auto& tri = mesh.triangles[index(t)];
+    const auto& tri = mesh.triangles[asIndex(t)];
     const auto& edges = topology.triangleEdges(t);
     for (int k = 0; k < 3; ++k) {
         if (edges[k] == e) return tri[k] < tri[(k + 1) % 3] ? 1 : -1;
@@ -97,9 +93,9 @@ void checkClosedAndOriented(const TriangleMesh& mesh, const MeshTopology& topolo
 }
 
 std::int32_t findRoot(std::vector<std::int32_t>& parent, std::int32_t i) {
-    while (parent[index(i)] != i) {
-        parent[index(i)] = parent[index(parent[index(i)])]; // path halving
-        i = parent[index(i)];
+    while (parent[asIndex(i)] != i) {
+        parent[asIndex(i)] = parent[asIndex(parent[asIndex(i)])]; // path halving
+        i = parent[asIndex(i)];
     }
     return i;
 }
@@ -111,7 +107,7 @@ void checkConnected(const TriangleMesh& mesh, const MeshTopology& topology,
     for (std::int32_t e = 0; e < topology.edgeCount(); ++e) {
         const auto [t0, t1] = topology.edgeTriangles(e);
         const std::int32_t r0 = findRoot(parent, t0), r1 = findRoot(parent, t1);
-        if (r0 != r1) parent[index(std::max(r0, r1))] = std::min(r0, r1);
+        if (r0 != r1) parent[asIndex(std::max(r0, r1))] = std::min(r0, r1);
     }
     std::size_t pieces = 0;
     for (std::int32_t t = 0; t < topology.triangleCount(); ++t)
@@ -129,7 +125,7 @@ std::size_t removeUnusedVertices(TriangleMesh& mesh) {
     std::vector<std::int32_t> newIndex(mesh.vertices.size(), -1);
     for (const auto& tri : mesh.triangles) {
         for (const std::int32_t v : tri)
-            newIndex[index(v)] = 0;
+            newIndex[asIndex(v)] = 0;
     }
     std::vector<Vec3> kept;
     for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -141,7 +137,7 @@ std::size_t removeUnusedVertices(TriangleMesh& mesh) {
     if (removed == 0) return 0;
     for (auto& tri : mesh.triangles) {
         for (std::int32_t& v : tri)
-            v = newIndex[index(v)];
+            v = newIndex[asIndex(v)];
     }
     mesh.vertices = std::move(kept);
     return removed;
@@ -167,9 +163,9 @@ struct VolumeIntegrals {
 VolumeIntegrals volumeIntegrals(const TriangleMesh& mesh, const Vec3& reference) {
     VolumeIntegrals sums;
     for (const auto& tri : mesh.triangles) {
-        const Vec3 a = mesh.vertices[index(tri[0])] - reference;
-        const Vec3 b = mesh.vertices[index(tri[1])] - reference;
-        const Vec3 c = mesh.vertices[index(tri[2])] - reference;
+        const Vec3 a = mesh.vertices[asIndex(tri[0])] - reference;
+        const Vec3 b = mesh.vertices[asIndex(tri[1])] - reference;
+        const Vec3 c = mesh.vertices[asIndex(tri[2])] - reference;
         // det = 6 x signed volume of the tetrahedron (0, a, b, c); positive when the triangle
         // faces away from the reference point.
         const Real det = a.dot(b.cross(c));
@@ -257,8 +253,8 @@ MassProperties solidMassProperties(const TriangleMesh& outwardMesh, Real density
 Real surfaceArea(const TriangleMesh& mesh) {
     Real area = 0;
     for (const auto& tri : mesh.triangles) {
-        area += 0.5 * triangleCross(mesh.vertices[index(tri[0])], mesh.vertices[index(tri[1])],
-                                    mesh.vertices[index(tri[2])])
+        area += 0.5 * triangleCross(mesh.vertices[asIndex(tri[0])], mesh.vertices[asIndex(tri[1])],
+                                    mesh.vertices[asIndex(tri[2])])
                           .norm();
     }
     return area;
@@ -275,7 +271,7 @@ TriangleMesh subdivided(const TriangleMesh& mesh) {
         const auto [found, inserted] =
             midpoints.try_emplace(lo << 32 | hi, static_cast<std::int32_t>(out.vertices.size()));
         if (inserted)
-            out.vertices.push_back(0.5 * (mesh.vertices[index(u)] + mesh.vertices[index(v)]));
+            out.vertices.push_back(0.5 * (mesh.vertices[asIndex(u)] + mesh.vertices[asIndex(v)]));
         return found->second;
     };
     for (const auto& tri : mesh.triangles) {

@@ -15,7 +15,6 @@ namespace abrade {
 
 namespace {
 
-constexpr Real kPi = std::numbers::pi;
 constexpr Real kMaxTolerance = 0.1;
 constexpr int kMaxDepthLimit = 12;
 // The solve on one quadrature stops when the removed volume is within this fraction of
@@ -56,22 +55,23 @@ void validate(std::span<const Sphere> members, Real volume, const RecessionOptio
 /// exact: volume 4/3 pi (r^3 - r'^3), first moment V c, second moment V c c^T +
 /// 4 pi / 15 (r^5 - r'^5) 1. It can give at most its whole volume (radius 0, merged).
 RecessionResult shrinkConcentrically(const Sphere& s, Real volume) {
-    const Real whole = 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius;
+    const Real whole = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
     RecessionResult out{s, -1, 0.0, false, {}, 0, 0.0};
     Real radius = 0.0;
     if (volume >= whole) {
         out.merged = true;
         out.leftoverVolume = volume - whole;
     } else {
-        radius = std::cbrt(s.radius * s.radius * s.radius - 3.0 * volume / (4.0 * kPi));
+        radius =
+            std::cbrt(s.radius * s.radius * s.radius - 3.0 * volume / (4.0 * std::numbers::pi));
     }
     out.sphere.radius = radius;
     const Real removed = std::min(volume, whole);
     const Real r5 = std::pow(s.radius, 5) - std::pow(radius, 5);
     out.region.volume = removed;
     out.region.firstMoment = removed * s.centre;
-    out.region.secondMoment =
-        removed * s.centre * s.centre.transpose() + 4.0 * kPi / 15.0 * r5 * Mat3::Identity();
+    out.region.secondMoment = removed * s.centre * s.centre.transpose() +
+                              4.0 * std::numbers::pi / 15.0 * r5 * Mat3::Identity();
     return out;
 }
 
@@ -101,7 +101,7 @@ RecessionFamily familyOf(const Sphere& s, const Sphere& parent) {
 Real capVolume(const RecessionFamily& family, Real offset) {
     const Real rho = family.circleRadius;
     const Real h = familyExitDistance(1.0, offset, rho);
-    return kPi * h * (h * h + 3.0 * rho * rho) / 6.0;
+    return std::numbers::pi * h * (h * h + 3.0 * rho * rho) / 6.0;
 }
 
 /// Two-sphere (lens) estimate: the offset at which the member's cap beyond the circle's
@@ -113,7 +113,7 @@ Real lensOffset(const RecessionFamily& family, Real volume) {
     const Real rho = family.circleRadius;
     const Real target = capVolume(family, family.startOffset) - volume;
     if (!(target > capVolume(family, family.mergeOffset))) return family.mergeOffset;
-    const Real q = 6.0 * target / kPi;
+    const Real q = 6.0 * target / std::numbers::pi;
     const Real rho2 = rho * rho;
     const Real w = std::cbrt(0.5 * q + std::sqrt(0.25 * q * q + rho2 * rho2 * rho2));
     const Real h = q / (w * w + rho2 + rho2 * rho2 / (w * w));
