@@ -2,6 +2,7 @@
 
 #include "abrade/law/RayleighTimeStep.hpp"
 #include "abrade/sim/Simulation.hpp"
+#include "support/SimulationFixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +12,7 @@
 namespace abrade {
 namespace {
 
-Material granite() {
-    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
-}
+using test::granite;
 
 TEST(BodyMotion, FreeFallFollowsGravityExactlyWithLeapfrog) {
     SimulationSettings s;

@@ -3,6 +3,7 @@
 
 #include "abrade/core/Error.hpp"
 #include "abrade/sim/Simulation.hpp"
+#include "support/SimulationFixtures.hpp"
 
 #include "../contact/MeshFixtures.hpp"
 
@@ -19,9 +20,7 @@ constexpr Real kDt = 1e-5;
 constexpr Real kRadius = 0.01;
 constexpr Real kNaN = std::numeric_limits<Real>::quiet_NaN();
 
-Material granite() {
-    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
-}
+using test::granite;
 
 // Two lone spheres far apart (no contact), no gravity, no damping, a fixed time step.
 Simulation twoSpheres() {

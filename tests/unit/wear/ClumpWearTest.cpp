@@ -3,6 +3,7 @@
 #include "abrade/io/CheckpointReader.hpp"
 #include "abrade/io/CheckpointWriter.hpp"
 #include "abrade/shape/UnionMassProperties.hpp"
+#include "support/SimulationFixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,9 +17,7 @@ using namespace abrade;
 
 namespace {
 
-Material granite() {
-    return Material{"granite", 28e9, 0.25, 0.5, 2650, false};
-}
+using test::granite;
 
 // A soft rock for the sliding tests: its Hertz overlap under the load (0.6 mm) is large
 // against the depth a recession event takes off (a few µm), so the load stays steady.
