@@ -75,6 +75,7 @@ target_link_libraries(abrade PRIVATE abrade_lib CLI11::CLI11)
 # source's compile time is parsing Eigen, fmt and toml++, so 9 batches build in 54 s where
 # 72 files took 150 s (docs/performance.md, "Build time"). With -ffp-contract=off the inlining
 # this allows cannot change a result (the 0.3% wear shear test's series.csv is identical).
+# A batch is one translation unit: names in the sources' anonymous namespaces must differ.
 set_target_properties(abrade_lib abrade PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 # `abrade plot` runs tools/abrade_plot.py from here unless ABRADE_TOOLS_DIR is set at run time.
 target_compile_definitions(abrade PRIVATE ABRADE_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")

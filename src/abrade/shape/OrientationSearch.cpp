@@ -16,12 +16,11 @@ namespace {
 
 using Vec2 = Eigen::Matrix<Real, 2, 1>;
 
-constexpr Real kPi = std::numbers::pi;
 constexpr Real kHalfPi = 0.5 * std::numbers::pi;
 constexpr Real kTwoPi = 2.0 * std::numbers::pi;
 // Golden angle, rad: successive Fibonacci-lattice azimuths and successive rotations of the
 // pattern-search directions never repeat.
-const Real kGoldenAngle = kPi * (3.0 - std::sqrt(5.0));
+const Real kGoldenAngle = std::numbers::pi * (3.0 - std::sqrt(5.0));
 // A local search gives up after this many evaluations (it normally stops far earlier, when
 // its step falls below the angular tolerance).
 constexpr int kMaxLocalEvaluations = 6000;
@@ -219,7 +218,7 @@ public:
             const Real t1 = m_breaks[i + 1];
             if (!(t1 > t0)) continue;
             const Real mid = 0.5 * (t0 + t1);
-            const Vec2 d1 = hull[support(hull, mid)] - hull[support(hull, mid + kPi)];
+            const Vec2 d1 = hull[support(hull, mid)] - hull[support(hull, mid + std::numbers::pi)];
             const Vec2 d2 =
                 hull[support(hull, mid + kHalfPi)] - hull[support(hull, mid + 3 * kHalfPi)];
             const auto side = [&](Real t) {
@@ -232,7 +231,7 @@ public:
             const Real a = d1.x() - d2.y();
             const Real b = d1.y() + d2.x();
             if (a != 0 || b != 0) {
-                const Real root = t0 + wrap(std::atan2(b, a) + kHalfPi - t0, kPi);
+                const Real root = t0 + wrap(std::atan2(b, a) + kHalfPi - t0, std::numbers::pi);
                 if (root <= t1) consider(best, root, side(root));
             }
         }

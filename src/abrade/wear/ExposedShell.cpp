@@ -7,7 +7,6 @@
 namespace abrade {
 namespace {
 
-constexpr Real kPi = std::numbers::pi;
 // Polar grid of the root cells: kRootBands bands over the hemisphere, each cut into cells
 // of about one band width squared (at least kMinCellsPerBand), ~40 cells of ~0.4 rad.
 constexpr int kRootBands = 4;
@@ -100,18 +99,18 @@ void ExposedShell::build(const RecessionFamily& family, std::span<const Sphere> 
         m_occluders.push_back({Vec3(v.dot(u), v.dot(m_e1), v.dot(m_e2)), s.radius});
     }
 
-    const Real step = 0.5 * kPi / kRootBands;
+    const Real step = 0.5 * std::numbers::pi / kRootBands;
     std::uint64_t id = 0;
     for (int i = 0; i < kRootBands; ++i) {
         const Real thetaHigh = i * step;
         const Real thetaLow = (i + 1) * step;
-        const Real area = 2.0 * kPi * (std::cos(thetaHigh) - std::cos(thetaLow));
+        const Real area = 2.0 * std::numbers::pi * (std::cos(thetaHigh) - std::cos(thetaLow));
         const int cells =
             std::max(kMinCellsPerBand, static_cast<int>(std::lround(area / (step * step))));
         const Real phase = std::fmod((i + 1) * kGolden, 1.0);
         for (int k = 0; k < cells; ++k) {
-            const Real phiBegin = 2.0 * kPi * (k + phase) / cells;
-            const Real phiEnd = 2.0 * kPi * (k + 1 + phase) / cells;
+            const Real phiBegin = 2.0 * std::numbers::pi * (k + phase) / cells;
+            const Real phiEnd = 2.0 * std::numbers::pi * (k + 1 + phase) / cells;
             const Cell cell{std::cos(thetaHigh),
                             std::sin(thetaHigh),
                             std::cos(thetaLow),
