@@ -4,7 +4,7 @@
 /// series' stages, or one test) run at once as separate processes of this program
 /// (`run FILE --job SERIES[/TEST]`); a test starts once its series' stages are done. A
 /// numerical fault writes fault.ckpt and a VTK frame in the folder of its stage or test
-/// (exit code 3).
+/// (exit code 3). A test marked `on_request` runs only by its --job.
 
 #include "TriaxialRun.hpp"
 
@@ -93,9 +93,17 @@ public:
         writeRunManifest(m_config, m_out, m_options.experiment);
         prepareSampleOnDisk(m_config, m_out, m_options.resume, toStderr);
         std::vector<const Job*> pending;
-        for (const Job& job : m_jobs)
+        for (const Job& job : m_jobs) {
+            if (job.test >= 0 && m_config.tests[std::size_t(job.test)].onRequest) {
+                toStderr(fmt::format("[run] {} runs on request only: abrade run {} --out {} "
+                                     "--job {}, then abrade plot {}",
+                                     job.id, m_options.experiment, m_out.string(), job.id,
+                                     m_out.string()));
+                continue;
+            }
             if (!(job.test >= 0 && m_options.resume && std::filesystem::exists(seriesFile(job))))
                 pending.push_back(&job);
+        }
         if (m_options.jobs <= 1)
             for (const Job* job : pending)
                 run(*job);

@@ -2,7 +2,7 @@
 # every series' stages started before any test (a test's id is SERIES/TEST), and that the
 # test restricted to k = 0 ran there only and is in run.json there only, with its rate, and
 # that each test ended with its cost (steps, full and partial contact-list builds, wall time,
-# ms per step).
+# ms per step). The test marked on_request does not run then, but does by its --job.
 #
 #   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> -P expect_stages_first.cmake
 
@@ -51,4 +51,14 @@ if(NOT count EQUAL 1 OR NOT entries MATCHES "\"from\": \"iso5\"" OR
    NOT entries MATCHES "\"axial_strain_rate\": 0.1,")
   message(FATAL_ERROR "expected one run.json entry of shear5-half-rate, from iso5 at 0.1 /s:\n"
                       "${manifest}")
+endif()
+
+if(EXISTS "${OUT}/k0/shear5-on-request" OR
+   NOT messages MATCHES "\\[run\\] k0/shear5-on-request runs on request only: [^\n]+ --job k0/shear5-on-request")
+  message(FATAL_ERROR "the test on request ran, or its message is missing:\n${messages}")
+endif()
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --job k0/shear5-on-request
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv")
+  message(FATAL_ERROR "the test on request did not run by its --job (${code}):\n${messages}")
 endif()

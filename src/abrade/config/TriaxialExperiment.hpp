@@ -114,6 +114,9 @@ struct ShearTestConfig {
     /// every series. A test at half the rate in one series checks that the shear is
     /// quasi-static without running it in all (physics.md §7).
     std::vector<Real> wearCoefficients;
+    /// Run only when named by `abrade run --job SERIES/TEST`, not by a run of the whole
+    /// file: a check that reuses the states of a finished run without adding to its time.
+    bool onRequest = false;
 
     /// Whether the series of wear coefficient `k` runs this test.
     bool runsInSeries(Real k) const {

@@ -237,7 +237,7 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
     for (const TomlReader& entry :
          root.tables("test", {"name", "from", "stress_controlled_ratio", "deviator_rate",
                               "axial_strain_rate", "final_axial_strain", "output_interval",
-                              "wear_coefficients"})) {
+                              "wear_coefficients", "on_request"})) {
         ShearTestConfig test;
         test.name = entry.string("name");
         requireUniqueName(entry, names, test.name, "[[test]]");
@@ -268,6 +268,7 @@ std::vector<ShearTestConfig> parseTests(const TomlReader& root,
                                fmt::format("expected coefficients of [wear] ({}), found {:g}",
                                            fmt::join(wear.coefficients, ", "), k));
         }
+        test.onRequest = entry.optionalBoolean("on_request").value_or(false);
         tests.push_back(std::move(test));
     }
     return tests;

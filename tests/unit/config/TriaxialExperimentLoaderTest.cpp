@@ -171,11 +171,13 @@ coefficients = [0, 1e-7]
     EXPECT_EQ(c.tests[1].wearCoefficients, std::vector<Real>{0.0});
     EXPECT_TRUE(c.tests[1].runsInSeries(0.0));
     EXPECT_FALSE(c.tests[1].runsInSeries(1e-7));
+    EXPECT_FALSE(c.tests[0].onRequest);
+    EXPECT_FALSE(c.tests[1].onRequest);
 }
 
 // The shipped experiment files load, and the paper's is the matrix of issue 6: three
 // pressures, a test from each, three wear coefficients, 600 clumps of the default template,
-// and the quasi-static check of issue 4.
+// and the quasi-static check of issue 4, which runs on request only (the matrix is nine tests).
 TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     const std::filesystem::path examples = std::filesystem::path(ABRADE_SOURCE_DIR) / "examples";
     const TriaxialExperimentConfig paper = loadTriaxialExperiment(examples / "paper.toml");
@@ -188,6 +190,7 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
         EXPECT_TRUE(paper.tests[t].wearCoefficients.empty());
+        EXPECT_FALSE(paper.tests[t].onRequest);
     }
     // The rate check: the 30 kPa test at half its rates, without wear only.
     const ShearTestConfig& slower = paper.tests[3];
@@ -195,6 +198,7 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(slower.axialStrainRate, paper.tests[0].axialStrainRate / 2);
     EXPECT_EQ(slower.deviatorRate, paper.tests[0].deviatorRate / 2);
     EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
+    EXPECT_TRUE(slower.onRequest);
     EXPECT_EQ(paper.wear.coefficients, (std::vector<Real>{0.0, 1e-8, 1e-7}));
     EXPECT_EQ(paper.particles.count.value(), 600);
     EXPECT_EQ(paper.particles.templateFile, examples / "ballast.clump.txt");
@@ -242,6 +246,10 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
          "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
          "[[test]]\nname = \"t\"\nfrom = \"a\"\nwear_coefficients = [0, 0]\n[sample]",
          "key 'test[0].wear_coefficients[1]': expected a coefficient not given before"},
+        {"[sample]",
+         "[[stage]]\nname = \"a\"\ntype = \"isotropic\"\npressure = 1e3\n"
+         "[[test]]\nname = \"t\"\nfrom = \"a\"\non_request = 1\n[sample]",
+         "key 'test[0].on_request': expected true or false"},
         {"[sample]", "[cell]\nskin = 0\n[sample]", "key 'cell.skin': expected a number > 0"},
         {"[sample]", "[cell]\nmembrane_contact_speed = -1\n[sample]",
          "key 'cell.membrane_contact_speed': expected a number > 0"},
