@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -108,7 +109,7 @@ public:
             for (const Job* job : pending)
                 run(*job);
         else
-            runInProcesses(stagesFirst(pending));
+            runInProcesses(inStartOrder(pending));
         if (plotRun(m_out) != 0)
             throw NumericalError(fmt::format("the figures and report of {} could not be made "
                                              "(see the message above); rerun `abrade plot {}`",
@@ -141,13 +142,23 @@ private:
                                        m_servo, toStderr);
     }
 
-    /// The jobs with every series' stages before any test. Each test waits for its series'
-    /// stages, so the stages of the last series would otherwise wait behind the tests of the
-    /// first ones, and its tests would run at the end with a core idle: in the paper's matrix
-    /// (two jobs, three series) that idles a core for about the time of a test.
-    static std::vector<const Job*> stagesFirst(std::vector<const Job*> jobs) {
-        std::stable_partition(jobs.begin(), jobs.end(),
-                              [](const Job* job) { return job->test < 0; });
+    /// The jobs in the order they start: every series' stages before any test, then the
+    /// longer tests first. Each test waits for its series' stages, so the stages of the last
+    /// series would otherwise wait behind the tests of the first ones, and its tests would run
+    /// at the end with a core idle: in the paper's matrix (two jobs, three series) that idles
+    /// a core for about the time of a test. Longest first, so that the run ends on a short
+    /// test beside the idle core: by the simulated time of the strain-controlled part, then
+    /// the larger wear coefficient (a worn test costs 20-30% more: docs/performance.md).
+    std::vector<const Job*> inStartOrder(std::vector<const Job*> jobs) const {
+        const auto tests = std::stable_partition(jobs.begin(), jobs.end(),
+                                                 [](const Job* job) { return job->test < 0; });
+        auto cost = [&](const Job* job) {
+            const ShearTestConfig& test = m_config.tests[std::size_t(job->test)];
+            return std::pair(test.finalAxialStrain / test.axialStrainRate,
+                             m_series[job->series].coefficient);
+        };
+        std::stable_sort(tests, jobs.end(),
+                         [&](const Job* a, const Job* b) { return cost(a) > cost(b); });
         return jobs;
     }
 
@@ -158,6 +169,11 @@ private:
         std::vector<bool> stagesDone(m_series.size(), true), started(pending.size(), false);
         for (const Job* job : pending)
             if (job->test < 0) stagesDone[job->series] = false;
+        std::vector<std::string> order;
+        for (const Job* job : pending)
+            order.push_back(job->id);
+        // A test starts in this order once its series' stages are done, not before.
+        toStderr(fmt::format("[run] jobs in order: {}", fmt::join(order, ", ")));
         std::vector<std::pair<pid_t, const Job*>> running;
         std::vector<std::string> failed;
         std::size_t finished = 0;

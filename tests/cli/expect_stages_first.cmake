@@ -1,5 +1,7 @@
 # Runs three series with --jobs 2 and checks from the parent's "[run] started JOB" lines that
-# every series' stages started before any test (a test's id is SERIES/TEST), and that the
+# every series' stages started before any test (a test's id is SERIES/TEST), that the jobs
+# are queued with the longer tests first (the half-rate one, then by wear coefficient, the
+# larger first; each starts once its series' stages are done), and that the
 # test restricted to k = 0 ran there only and is in run.json there only, with its rate, and
 # that each test ended with its cost (steps, full and partial contact-list builds, wall time,
 # ms per step). The test marked on_request does not run then, but does by its --job.
@@ -35,6 +37,11 @@ foreach(start IN LISTS starts)
     message(FATAL_ERROR "a series' stages started after a test:\n${starts}")
   endif()
 endforeach()
+set(queue "k0, k1e-07, k1e-06, k0/shear5-half-rate, k1e-06/shear5, k1e-07/shear5, k0/shear5")
+string(FIND "${messages}" "[run] jobs in order: ${queue}\n" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "expected the jobs in order: ${queue}\n${messages}")
+endif()
 
 if(NOT EXISTS "${OUT}/k0/shear5-half-rate/series.csv")
   message(FATAL_ERROR "the k = 0 series did not run shear5-half-rate")
