@@ -148,7 +148,7 @@ private:
     /// at the end with a core idle: in the paper's matrix (two jobs, three series) that idles
     /// a core for about the time of a test. Longest first, so that the run ends on a short
     /// test beside the idle core: by the simulated time of the strain-controlled part, then
-    /// the larger wear coefficient (a worn test costs 20-30% more: docs/performance.md).
+    /// the larger wear coefficient (a worn test costs more: docs/performance.md).
     std::vector<const Job*> inStartOrder(std::vector<const Job*> jobs) const {
         const auto tests = std::stable_partition(jobs.begin(), jobs.end(),
                                                  [](const Job* job) { return job->test < 0; });
