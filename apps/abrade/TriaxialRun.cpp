@@ -96,10 +96,14 @@ public:
         std::vector<const Job*> pending;
         for (const Job& job : m_jobs) {
             if (job.test >= 0 && m_config.tests[std::size_t(job.test)].onRequest) {
-                toStderr(fmt::format("[run] {} runs on request only: abrade run {} --out {} "
-                                     "--job {}, then abrade plot {}",
-                                     job.id, m_options.experiment, m_out.string(), job.id,
-                                     m_out.string()));
+                // Its output belongs to the states it started from: a run that makes them
+                // again removes it, or the report would compare it with tests it never saw.
+                if (!m_options.resume) std::filesystem::remove_all(seriesFile(job).parent_path());
+                if (!std::filesystem::exists(seriesFile(job)))
+                    toStderr(fmt::format("[run] {} runs on request only: abrade run {} --out {} "
+                                         "--job {}, then abrade plot {}",
+                                         job.id, m_options.experiment, m_out.string(), job.id,
+                                         m_out.string()));
                 continue;
             }
             if (!(job.test >= 0 && m_options.resume && std::filesystem::exists(seriesFile(job))))

@@ -4,7 +4,8 @@
 # larger first; each starts once its series' stages are done), and that the
 # test restricted to k = 0 ran there only and is in run.json there only, with its rate, and
 # that each test ended with its cost (steps, full and partial contact-list builds, wall time,
-# ms per step). The test marked on_request does not run then, but does by its --job.
+# ms per step). The test marked on_request does not run then, but does by its --job; a
+# resumed run keeps its output (and no longer asks for it), a fresh run removes it.
 #
 #   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> -P expect_stages_first.cmake
 
@@ -68,4 +69,18 @@ execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --job k0/shear
                 RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
 if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv")
   message(FATAL_ERROR "the test on request did not run by its --job (${code}):\n${messages}")
+endif()
+
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --jobs 2 --resume
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv" OR
+   messages MATCHES "runs on request only")
+  message(FATAL_ERROR "a resumed run lost the test on request's output, or asked for it "
+                      "again (${code}):\n${messages}")
+endif()
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --jobs 2
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+if(NOT code EQUAL 0 OR EXISTS "${OUT}/k0/shear5-on-request")
+  message(FATAL_ERROR "a fresh run kept the output of the test on request, made from the "
+                      "states it replaced (${code}):\n${messages}")
 endif()
