@@ -105,6 +105,46 @@ def ratio_scatter(test):
     return float(np.sqrt(np.mean((raw - smooth) ** 2)) / np.mean(smooth))
 
 
+def replicate_scatter(test):
+    """(rms, largest) deviation of each run's q/p (±4-point moving average) from the mean of
+    the runs of an ensemble, relative to the mean, beyond COMPARE_FROM: the scatter between
+    runs of one sample that differ at the rounding level."""
+    late = test.axial[test.axial >= COMPARE_FROM]
+    if late.size < 2:
+        late = test.axial
+    mean = on_grid(test, "stress_ratio", late)
+    relative = np.array([on_grid(run, "stress_ratio", late) / mean - 1 for run in test.runs])
+    return float(np.sqrt(np.mean(relative ** 2))), float(np.max(np.abs(relative)))
+
+
+def replicate_lines(tests):
+    """One line for each of `tests` that is the mean of repeated runs: its runs and their
+    scatter about the mean."""
+    lines = []
+    for t in tests:
+        if not t.runs:
+            continue
+        rms, largest = replicate_scatter(t)
+        lines.append(f"{t.series} {kpa(t)}: the mean of {len(t.runs)} runs ("
+                     + ", ".join(r.name for r in t.runs)
+                     + f"); each run's q/p deviates from their mean by {rms:.1%} rms, "
+                     f"{largest:.1%} at most, over εa ≥ {pct(COMPARE_FROM)}")
+    return lines
+
+
+def replicate_reason(tests, deviation, what):
+    """With means of repeated runs among `tests`: how far `deviation` is beyond the
+    uncertainty of a mean of n runs (their rms scatter / √(n − 1), at the noisiest)."""
+    spread = [(replicate_scatter(t)[0] / np.sqrt(len(t.runs) - 1), t) for t in tests if t.runs]
+    if not spread:
+        return None
+    uncertainty, test = max(spread, key=lambda item: item[0])
+    return (f"scatter between runs: repeated runs of one sample differ at the rounding level "
+            f"only, yet their mean ({test.series} {kpa(test)}, {len(test.runs)} runs) is "
+            f"uncertain by about {uncertainty:.1%} (rms); {what} of {deviation:.1%} is "
+            f"{deviation / uncertainty:.1f} times that")
+
+
 def noise_times(tests, deviation):
     """(noise, deviation / noise) for a relative `deviation` of smoothed q/p values: the noise
     is the largest ratio_scatter of `tests`, so that tests are judged by the noisiest."""
@@ -126,10 +166,15 @@ def noise_reason(tests, deviation, what, dependence="the pressure"):
             f"as a real dependence on {dependence} would")
 
 
+def largest_inertial(test):
+    """The largest inertial number a test reaches, over all its rows (of every run of a
+    mean: averaging would hide a fast one)."""
+    return max(float(np.max(r.column("inertial_number"))) for r in (test.runs or [test]))
+
+
 def rate_reason(tests):
     """A reason when some test is not quasi-static (inertial number above the limit)."""
-    value, test = max(((float(np.max(t.column("inertial_number"))), t) for t in tests),
-                      key=lambda item: item[0])
+    value, test = max(((largest_inertial(t), t) for t in tests), key=lambda item: item[0])
     if value <= QUASI_STATIC_INERTIAL:
         return None
     return (f"shear not quasi-static: the inertial number reaches {value:.2g} "
@@ -196,8 +241,10 @@ def finding_a(run):
             f"{s.name}: εv largest deviation {pct(volume_dev[volume_worst])} "
             f"= {volume_relative:.1%} of the mean curve's excursion {pct(excursion)} "
             f"({kpa(s.tests[volume_worst[0]])} at εa = {pct(grid[volume_worst[1]])})")
+        f.numbers += replicate_lines(s.tests)
         if relative > SAME_TOLERANCE:
-            add_reasons(f, [noise_reason(s.tests, relative, "the largest q/p deviation")])
+            add_reasons(f, [noise_reason(s.tests, relative, "the largest q/p deviation"),
+                            replicate_reason(s.tests, relative, "the largest q/p deviation")])
         if relative > SAME_TOLERANCE or volume_relative > VOLUME_TOLERANCE:
             add_reasons(f, [fabric_reason(s.tests), rate_reason(s.tests)])
         passed &= relative <= SAME_TOLERANCE and volume_relative <= VOLUME_TOLERANCE
@@ -387,9 +434,6 @@ def finding_e(run):
     return f
 
 
-def largest_inertial(test):
-    """The largest inertial number a test reaches, over all its rows."""
-    return float(np.max(test.column("inertial_number")))
 
 
 def rate_difference(check, main):
@@ -445,13 +489,14 @@ def check_rate(f, check, main):
                      f"{difference:.1%} of {main.name}'s (at εa = {pct(late[worst])}), "
                      f"{times:.1f} times the noise ({scatter:.1%} rms scatter of the raw q/p "
                      f"about its moving average)")
+    f.numbers += replicate_lines([main, check])
     inertial = [(largest_inertial(t), t) for t in (main, check)]
     f.numbers.append(f"{pair}: largest inertial number "
                      + " and ".join(f"{value:.2g} ({t.name})" for value, t in inertial))
     if difference > SAME_TOLERANCE:
-        add_reasons(f, [noise_reason([main, check], difference,
-                                     f"{check.series}/{check.name}'s largest q/p difference",
-                                     dependence="the rate")])
+        what = f"{check.series}/{check.name}'s largest q/p difference"
+        add_reasons(f, [noise_reason([main, check], difference, what, dependence="the rate"),
+                        replicate_reason([main, check], difference, what)])
     add_reasons(f, [too_fast_reason(t, value) for value, t in inertial])
     return difference <= SAME_TOLERANCE and all(v <= QUASI_STATIC_INERTIAL for v, _ in inertial)
 
@@ -502,8 +547,8 @@ def confinement(run):
                 f"for every test whose series.csv has the column membrane_stress (rate checks "
                 f"included), |membrane stress / σ3 − 1| ≤ {MEMBRANE_TOLERANCE:.0%} at every row "
                 f"after the first (the end of the isotropic stage)")
-    tests = [t for t in run.all_tests() + [check for check, _ in run.rate_checks()]
-             if "membrane_stress" in t.columns and len(t.axial) > 1]
+    tests = [r for t in run.all_tests() + [check for check, _ in run.rate_checks()]
+             for r in (t.runs or [t]) if "membrane_stress" in r.columns and len(r.axial) > 1]
     if not tests:
         f.verdict = not_evaluated("no series.csv with a membrane_stress column and two rows")
         return f

@@ -68,12 +68,17 @@ def save(fig, folder, name):
 
 
 def draw_test(top, bottom, test, label, **style):
-    """One test's raw q/p (top) and εv (bottom) in one colour; returns the colour."""
+    """One test's raw q/p (top) and εv (bottom) in one colour, and for the mean of repeated
+    runs each run faint behind it; returns the colour."""
     line, = top.plot(100 * test.axial, test.column("stress_ratio"), lw=0.9, label=label,
                      **style)
     style["color"] = line.get_color()
     bottom.plot(100 * test.axial, 100 * test.column("volumetric_strain"), lw=0.9, label=label,
                 **style)
+    for run in test.runs:
+        top.plot(100 * run.axial, run.column("stress_ratio"), lw=0.4, alpha=0.3, **style)
+        bottom.plot(100 * run.axial, 100 * run.column("volumetric_strain"), lw=0.4, alpha=0.3,
+                    **style)
     return line.get_color()
 
 
@@ -162,7 +167,9 @@ def draw_figures(run, folder):
     figures = [(series_figure(s, folder),
                 f"k = {k_text(s.wear_coefficient)} ({paper_figure(s.wear_coefficient)}): "
                 f"stress ratio and volumetric strain (contraction positive)"
-                + ("; dashed: the same shear at a lower rate" if s.rate_checks else ""))
+                + ("; dashed: the same shear at a lower rate" if s.rate_checks else "")
+               + ("; faint: the repeated runs of a mean" if any(
+                   t.runs for t in s.tests + [c for c, _ in s.rate_checks]) else ""))
                for s in run.series if s.tests]
     figures.append((friction_figure(run, folder),
                     "Fig. 8 equivalent: mobilised friction sin φ_mob = (σ1 − σ3)/(σ1 + σ3), "
@@ -172,20 +179,27 @@ def draw_figures(run, folder):
     return figures
 
 
-def test_row(test, rate_check=False):
-    """The report's table row of one test (peak and minimum volume on smoothed curves)."""
+def test_row(test, note=None):
+    """The report's table row of one test (peak and minimum volume on smoothed curves),
+    `note` after its name."""
     ratio = test.smoothed("stress_ratio")
     volume = test.smoothed("volumetric_strain")
     peak = int(np.argmax(ratio))
     turn = min_volume_index(test)
     at_turn = (f"{pct(volume[turn])} | {pct(test.axial[turn])} | {ratio[turn]:.3f}"
                if turn is not None else "not reached | – | –")
-    name = f"{test.name} (rate check)" if rate_check else test.name
+    runs = f"mean of {len(test.runs)} runs" if test.runs else None
+    name = test.name + "".join(f" ({n})" for n in (note, runs) if n)
     return (f"| {test.series} | {k_text(test.wear_coefficient)} | {name} | "
             f"{test.confining_pressure / 1e3:g} | {len(test.axial)} | {pct(test.axial[-1])} | "
             f"{ratio[peak]:.3f} | {pct(test.axial[peak])} | {at_turn} | "
             f"{pct(test.column('volumetric_strain')[-1])} | "
             f"{test.column('mass_lost_pct')[-1]:.4f} % |")
+
+
+def rows_of(test, note=None):
+    """The table rows of a test and, for a mean, of each of its runs after it."""
+    return [test_row(test, note)] + [test_row(r, "run of the mean") for r in test.runs]
 
 
 def table_rows(run):
@@ -194,8 +208,9 @@ def table_rows(run):
     rows = []
     for series in run.series:
         for test in series.tests:
-            rows.append(test_row(test))
-            rows += [test_row(check, rate_check=True) for check in series.checks_of(test)]
+            rows += rows_of(test)
+            for check in series.checks_of(test):
+                rows += rows_of(check, "rate check")
     return rows
 
 
@@ -211,7 +226,9 @@ def run_table(run):
                  "positive in contraction, so the minimum volume is the largest εv. "
                  "\"not reached\": the volume is still falling within the last 9 rows. "
                  "\"(rate check)\": the test above it sheared again at a lower rate; the "
-                 "findings use the faster test.")
+                 "findings use the faster test. \"(mean of n runs)\": repeats of one shear "
+                 "whose rates differ at the rounding level, averaged row by row; the findings "
+                 "use the mean, and its runs follow it.")
     for series, name, reason in run.skipped:
         lines.append(f"- skipped {series}/{name}: {reason}")
     return lines

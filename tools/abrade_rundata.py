@@ -26,6 +26,11 @@ HALF_WINDOW = 4
 # The spacing of the common strain grid on which tests are compared (the rows' spacing).
 GRID_STEP = 0.0005
 
+# Tests from one stage whose strain rates differ by less than this fraction are repeats of one
+# shear (replicates: the rates perturbed at the rounding level to sample the scatter between
+# runs of one sample, docs/plots-and-report.md); a rate check differs by a factor, not 1e-3.
+REPLICATE_TOLERANCE = 1e-3
+
 
 class InputError(Exception):
     """Bad input: the message names the file and, for a CSV, the line and column."""
@@ -45,6 +50,8 @@ class ShearTest:
     stage: str = None
     # ε̇ in 1/s (run.json "axial_strain_rate"); None in an older run.json: no rate check then.
     axial_strain_rate: float = None
+    # For the mean of replicates (see ensemble()): the runs averaged; empty for a single run.
+    runs: list = field(default_factory=list)
 
     def column(self, name):
         """The raw column `name` as an array."""
@@ -60,8 +67,9 @@ class ShearTest:
         return self.columns["axial_strain"]
 
     def label(self):
-        """The legend entry of the test: its confining pressure."""
-        return f"σ3 = {self.confining_pressure / 1e3:g} kPa"
+        """The legend entry of the test: its confining pressure (and the runs of a mean)."""
+        runs = f", mean of {len(self.runs)} runs" if self.runs else ""
+        return f"σ3 = {self.confining_pressure / 1e3:g} kPa{runs}"
 
     def rate_text(self):
         """The axial strain rate as written in the report and the legends."""
@@ -236,21 +244,59 @@ def _stage_key(test):
     return ("from", test.stage) if test.stage is not None else ("σ3", test.confining_pressure)
 
 
+def ensemble(runs):
+    """The mean of replicate runs as one test: every column they all have, averaged row by
+    row on the strain grid they all cover; named, placed and labelled as the first run."""
+    grid = common_grid(runs)
+    names = set.intersection(*(set(r.columns) for r in runs)) - {"axial_strain"}
+    columns = {"axial_strain": grid}
+    columns.update({name: np.mean([np.interp(grid, r.axial, r.column(name)) for r in runs],
+                                  axis=0) for name in sorted(names)})
+    first = runs[0]
+    return ShearTest(first.series, first.wear_coefficient, first.name, first.confining_pressure,
+                     first.csv, columns, stage=first.stage,
+                     axial_strain_rate=first.axial_strain_rate, runs=list(runs))
+
+
+def merge_replicates(group):
+    """The tests of one stage with each set of replicates (rates within REPLICATE_TOLERANCE)
+    replaced by its ensemble(), in the order of each set's first test."""
+    sets = []
+    for test in group:
+        for members in sets:
+            reference = members[0].axial_strain_rate
+            if abs(test.axial_strain_rate - reference) <= REPLICATE_TOLERANCE * reference:
+                members.append(test)
+                break
+        else:
+            sets.append([test])
+    return [ensemble(m) if len(m) > 1 else m[0] for m in sets]
+
+
 def split_rate_checks(tests):
-    """(main tests, [(rate check, main test)]): of the tests with a rate that start from one
-    stage, the fastest (the first of equals) is the main test and each slower one a check of
-    it, so the figures and findings keep one curve per σ3. Tests without a rate (an older
-    run.json) are all main tests."""
+    """(main tests, [(rate check, main test)]): replicates of one shear become their mean;
+    then of the tests with a rate that start from one stage, the fastest (the first of equals)
+    is the main test and each slower one a check of it, so the figures and findings keep one
+    curve per σ3. Tests without a rate (an older run.json) are all main tests."""
     groups = {}
     for test in tests:
         if test.axial_strain_rate is not None:
             groups.setdefault(_stage_key(test), []).append(test)
-    checks = []
+    mains, checks = [], []
     for group in groups.values():
+        group = merge_replicates(group)
         main = max(group, key=lambda t: t.axial_strain_rate)
+        mains.append(main)
         checks += [(t, main) for t in group if t.axial_strain_rate < main.axial_strain_rate]
-    slower = {id(t) for t, _ in checks}  # by identity: tests hold arrays, == is ambiguous
-    return [t for t in tests if id(t) not in slower], checks
+    # Main tests in the order of the given tests (by identity: tests hold arrays).
+    main_of = {id(run): main for main in mains for run in (main.runs or [main])}
+    ordered = {}
+    for test in tests:
+        if test.axial_strain_rate is None:
+            ordered[id(test)] = test
+        elif id(test) in main_of:
+            ordered.setdefault(id(main_of[id(test)]), main_of[id(test)])
+    return list(ordered.values()), checks
 
 
 def load_run(folder):

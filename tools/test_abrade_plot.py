@@ -425,6 +425,98 @@ class RateCheck(InRunFolder):
         self.assertEqual(len(run.all_tests()), 3)
 
 
+class Replicates(InRunFolder):
+    """Repeats of one shear whose rates differ at the rounding level (docs/plots-and-report.md)
+    are averaged: the findings judge their mean."""
+
+    def write(self, p30_scales=(0.9, 1.0, 1.1), p120_amplitude=1.5, half_rate=False,
+              rate_step=1e-6):
+        """A k = 0 series: p30 three times at 0.08 /s × (1, 1 + rate_step, 1 − rate_step), its
+        q/p scaled by `p30_scales` (mean 1.5 · their mean), p60 at 1.5, p120 at p120_amplitude;
+        with half_rate, p30 twice again at 0.04 /s to εa = 5 %, scaled by 0.9 and 1.1."""
+        tests = {}
+        for name, scale, step in zip(("p30", "p30-r2", "p30-r3"), p30_scales,
+                                     (0, rate_step, -rate_step)):
+            tests[name] = (30e3, series_rows(30e3, amplitude=1.5 * scale),
+                           shear_keys(30e3, rate=0.08 * (1 + step)))
+        tests["p60"] = (60e3, series_rows(60e3), shear_keys(60e3))
+        tests["p120"] = (120e3, series_rows(120e3, amplitude=p120_amplitude), shear_keys(120e3))
+        if half_rate:
+            for name, scale, step in (("p30-half-rate", 0.9, 0), ("p30-half-rate-r2", 1.1, 1e-6)):
+                tests[name] = (30e3, series_rows(30e3, amplitude=1.5 * scale, end=0.05),
+                               shear_keys(30e3, rate=0.04 * (1 + step)))
+        write_run(self.folder, {"k0": (0.0, tests)})
+
+    def test_the_runs_are_averaged_into_one_main_test(self):
+        self.write()
+        run = load_run(self.folder)
+        self.assertEqual([t.name for t in run.all_tests()], ["p30", "p60", "p120"])
+        self.assertEqual(run.rate_checks(), [])
+        mean = run.all_tests()[0]
+        self.assertEqual([r.name for r in mean.runs], ["p30", "p30-r2", "p30-r3"])
+        # Row by row the mean of 0.9, 1.0 and 1.1 times one curve is that curve.
+        rows = np.array(series_rows(30e3))
+        np.testing.assert_allclose(mean.axial, rows[:, 0], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(mean.column("stress_ratio"), rows[:, 6], rtol=1e-9)
+        self.assertEqual(mean.label(), "σ3 = 30 kPa, mean of 3 runs")
+
+    def test_finding_a_judges_the_mean_and_reports_the_runs_scatter(self):
+        self.write()
+        report = report_only(self.folder)
+        # Any one run is 10 % off the others; the mean is not.
+        self.assertEqual(verdict(report, "a"), "reproduced")
+        self.assertIn("q/p largest deviation 0.0% of the mean", report)
+        # Deviations −10 %, 0, +10 % of the mean: rms √(200/3) % = 8.2 %.
+        self.assertIn("k0 30 kPa: the mean of 3 runs (p30, p30-r2, p30-r3); each run's q/p "
+                      "deviates from their mean by 8.2% rms, 10.0% at most, over εa ≥ 2.00 %",
+                      report)
+        self.assertIn("| k0 | 0 | p30 (mean of 3 runs) | 30 | 201 |", report)
+        self.assertIn("| k0 | 0 | p30-r3 (run of the mean) | 30 | 201 |", report)
+
+    def test_a_deviation_beyond_the_mean_is_weighed_against_the_runs_scatter(self):
+        self.write(p120_amplitude=1.65)
+        report = report_only(self.folder)
+        self.assertEqual(verdict(report, "a"), "not reproduced")
+        # Mean curve 1.55: 0.1/1.55 = 6.5 %, against 8.2 %/√2 = 5.8 % for a mean of 3 runs.
+        self.assertIn("q/p largest deviation 6.5% of the mean", report)
+        self.assertIn("their mean (k0 30 kPa, 3 runs) is uncertain by about 5.8% (rms); the "
+                      "largest q/p deviation of 6.5% is 1.1 times that", report)
+
+    def test_rates_a_percent_apart_are_not_replicates(self):
+        self.write(rate_step=0.01)
+        run = load_run(self.folder)
+        # 0.0808 /s is the fastest: the main test, and the other two rate checks of it.
+        self.assertEqual([t.name for t in run.all_tests()], ["p30-r2", "p60", "p120"])
+        self.assertEqual(sorted(c.name for c, _ in run.rate_checks()), ["p30", "p30-r3"])
+        self.assertFalse(any(t.runs for t in run.all_tests()))
+
+    def test_rate_check_of_means(self):
+        self.write(half_rate=True)
+        run = load_run(self.folder)
+        [(check, main)] = run.rate_checks()
+        self.assertEqual(([r.name for r in main.runs], [r.name for r in check.runs]),
+                         (["p30", "p30-r2", "p30-r3"], ["p30-half-rate", "p30-half-rate-r2"]))
+        section = quasi_static_section(report_only(self.folder))
+        self.assertEqual(verdict_of(section), "quasi-static")
+        # Near the check's end its moving average is cut (as in RateCheck): 0.1 % there.
+        self.assertRegex(section, r"largest q/p difference 0\.[01]% of p30's")
+        self.assertIn("k0 30 kPa: the mean of 2 runs (p30-half-rate, p30-half-rate-r2); each "
+                      "run's q/p deviates from their mean by 10.0% rms, 10.0% at most", section)
+
+    def test_figure_draws_the_mean_and_its_runs_faint(self):
+        self.write()
+        lines = drawn_lines(load_run(self.folder).series[0], self.folder)
+        self.assertIn("σ3 = 30 kPa, mean of 3 runs", lines)
+        faint = [line for line, _ in lines.values() if line.get_alpha() == 0.3]
+        self.assertEqual(len(faint), 3)
+
+    def test_confinement_checks_every_run(self):
+        self.write()
+        section = report_only(self.folder).split("## Confining pressure check")[1]
+        for name in ("p30", "p30-r2", "p30-r3", "p60", "p120"):
+            self.assertIn(f"k0/{name}: membrane stress", section)
+
+
 class ConfiningPressure(InRunFolder):
     def section(self, drift, header=HEADER):
         """The confining pressure section of a k = 0 run at 30 and 60 kPa whose 60 kPa

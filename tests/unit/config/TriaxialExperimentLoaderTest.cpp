@@ -177,7 +177,8 @@ coefficients = [0, 1e-7]
 
 // The shipped experiment files load, and the paper's is the matrix of issue 6: three
 // pressures, a test from each, three wear coefficients, 600 clumps of the default template,
-// and the quasi-static check of issue 4, which runs on request only (the matrix is nine tests).
+// and the quasi-static check of issue 4 and the repeats of the tests without wear, which run
+// on request only (the matrix is nine tests).
 TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     const std::filesystem::path examples = std::filesystem::path(ABRADE_SOURCE_DIR) / "examples";
     const TriaxialExperimentConfig paper = loadTriaxialExperiment(examples / "paper.toml");
@@ -185,7 +186,7 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(paper.stages[0].pressure, 30e3);
     EXPECT_EQ(paper.stages[1].pressure, 60e3);
     EXPECT_EQ(paper.stages[2].pressure, 120e3);
-    ASSERT_EQ(paper.tests.size(), 4u);
+    ASSERT_EQ(paper.tests.size(), 12u);
     for (std::size_t t = 0; t < 3; ++t) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
@@ -199,6 +200,24 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(slower.deviatorRate, paper.tests[0].deviatorRate / 2);
     EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
     EXPECT_TRUE(slower.onRequest);
+    // Two repeats of each test without wear, on request, their rates 1e-6 apart from the
+    // original's: a different trajectory, the same physics (tools/abrade_plot.py averages them).
+    for (std::size_t r = 4; r < paper.tests.size(); ++r) {
+        const ShearTestConfig& repeat = paper.tests[r];
+        const ShearTestConfig& original = paper.tests[(r - 4) / 2];
+        EXPECT_EQ(repeat.name, original.name + (r % 2 ? "-r3" : "-r2"));
+        EXPECT_EQ(repeat.fromStage, original.fromStage);
+        EXPECT_EQ(repeat.finalAxialStrain, original.finalAxialStrain);
+        EXPECT_EQ(repeat.stressControlledRatio, original.stressControlledRatio);
+        for (const auto& [changed, rate] :
+             {std::pair{repeat.axialStrainRate, original.axialStrainRate},
+              std::pair{repeat.deviatorRate, original.deviatorRate}}) {
+            EXPECT_NE(changed, rate) << repeat.name;
+            EXPECT_NEAR(std::abs(changed / rate - 1), 1e-6, 1e-12) << repeat.name;
+        }
+        EXPECT_EQ(repeat.wearCoefficients, std::vector<Real>{0.0});
+        EXPECT_TRUE(repeat.onRequest);
+    }
     EXPECT_EQ(paper.wear.coefficients, (std::vector<Real>{0.0, 1e-8, 1e-7}));
     EXPECT_EQ(paper.particles.count.value(), 600);
     EXPECT_EQ(paper.particles.templateFile, examples / "ballast.clump.txt");
