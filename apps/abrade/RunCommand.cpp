@@ -30,6 +30,7 @@ struct RunOptions {
     int jobs = 1;        ///< triaxial: jobs (series, tests) at once
     bool resume = false; ///< triaxial: reuse checkpoints in the output folder
     std::string job;     ///< triaxial: only this job (how --jobs starts its processes)
+    bool onRequest = false; ///< triaxial: only the tests marked on_request
 };
 
 using Clock = std::chrono::steady_clock;
@@ -61,8 +62,8 @@ private:
 
 void runExperiment(const RunOptions& o) {
     if (isTriaxialExperiment(o.experiment))
-        return runTriaxial(
-            TriaxialRunOptions{o.experiment, o.outDir, o.threads, o.jobs, o.resume, o.job});
+        return runTriaxial(TriaxialRunOptions{o.experiment, o.outDir, o.threads, o.jobs, o.resume,
+                                              o.job, o.onRequest});
     ExperimentConfig config = loadExperiment(o.experiment);
     if (o.threads > 0) config.simulation.threads = o.threads;
     std::unique_ptr<Simulation> sim = buildBoxDrop(config, o.experiment);
@@ -120,9 +121,14 @@ void registerRunCommand(CLI::App& app) {
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--resume", options->resume,
                   "triaxial: continue from the checkpoints and results in the output folder");
-    cmd->add_option("--job", options->job,
-                    "triaxial: run only this job: SERIES (its isotropic stages) or SERIES/TEST "
-                    "(a [[test]] from its stage's checkpoint)");
+    CLI::Option* job =
+        cmd->add_option("--job", options->job,
+                        "triaxial: run only this job: SERIES (its isotropic stages) or "
+                        "SERIES/TEST (a [[test]] from its stage's checkpoint)");
+    cmd->add_flag("--on-request", options->onRequest,
+                  "triaxial: run only the tests marked on_request, from the states of a run "
+                  "already in the output folder (--jobs at once), then the figures and report")
+        ->excludes(job);
     cmd->callback([options] { runExperiment(*options); });
 }
 

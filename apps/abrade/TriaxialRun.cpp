@@ -89,26 +89,40 @@ public:
             fmt::join(jobIds(), ", ")));
     }
 
-    /// Runs everything: the sample, the jobs (with up to options.jobs processes), the plots.
+    /// Runs everything but the tests on request: the sample, the jobs (with up to
+    /// options.jobs processes), the plots. With options.onRequest, the tests on request only
+    /// (from the states in the output folder), then the plots.
     void runAll() {
+        if (m_options.onRequest &&
+            std::ranges::none_of(m_config.tests, &ShearTestConfig::onRequest))
+            throw InputError(fmt::format("{}: --on-request: expected a [[test]] with on_request "
+                                         "= true, found none",
+                                         m_options.experiment));
         writeRunManifest(m_config, m_out, m_options.experiment);
-        prepareSampleOnDisk(m_config, m_out, m_options.resume, toStderr);
+        if (!m_options.onRequest) prepareSampleOnDisk(m_config, m_out, m_options.resume, toStderr);
         std::vector<const Job*> pending;
+        std::vector<std::string> notRun;
         for (const Job& job : m_jobs) {
-            if (job.test >= 0 && m_config.tests[std::size_t(job.test)].onRequest) {
-                // Its output belongs to the states it started from: a run that makes them
-                // again removes it, or the report would compare it with tests it never saw.
-                if (!m_options.resume) std::filesystem::remove_all(seriesFile(job).parent_path());
-                if (!std::filesystem::exists(seriesFile(job)))
-                    toStderr(fmt::format("[run] {} runs on request only: abrade run {} --out {} "
-                                         "--job {}, then abrade plot {}",
-                                         job.id, m_options.experiment, m_out.string(), job.id,
-                                         m_out.string()));
+            const bool onRequest = job.test >= 0 && m_config.tests[std::size_t(job.test)].onRequest;
+            // Its output belongs to the states it started from: a run that makes them again
+            // removes it, or the report would compare it with tests it never saw.
+            if (onRequest && !m_options.onRequest && !m_options.resume)
+                std::filesystem::remove_all(seriesFile(job).parent_path());
+            const bool done =
+                job.test >= 0 && m_options.resume && std::filesystem::exists(seriesFile(job));
+            if (onRequest != m_options.onRequest) {
+                if (onRequest && !std::filesystem::exists(seriesFile(job)))
+                    notRun.push_back(job.id);
                 continue;
             }
-            if (!(job.test >= 0 && m_options.resume && std::filesystem::exists(seriesFile(job))))
-                pending.push_back(&job);
+            if (!done) pending.push_back(&job);
         }
+        if (!notRun.empty())
+            toStderr(fmt::format("[run] on request only, not run: {}; run them with abrade run {} "
+                                 "--out {} --on-request (or one with --job TEST), then abrade "
+                                 "plot {}",
+                                 fmt::join(notRun, ", "), m_options.experiment, m_out.string(),
+                                 m_out.string()));
         if (m_options.jobs <= 1)
             for (const Job* job : pending)
                 run(*job);

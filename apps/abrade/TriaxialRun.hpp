@@ -14,6 +14,9 @@ struct TriaxialRunOptions {
     bool resume = false; ///< reuse the checkpoints and complete series already in OUT
     /// Run only this job: "SERIES" (the isotropic stages of a series) or "SERIES/TEST".
     std::string job;
+    /// Run only the tests marked on_request (from the sample and stages already in the output
+    /// folder), then the figures and report; the others only without it.
+    bool onRequest = false;
 };
 
 /// Runs the experiment: sample, then per series its stages and tests, then the figures and

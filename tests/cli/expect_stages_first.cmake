@@ -4,8 +4,9 @@
 # larger first; each starts once its series' stages are done), and that the
 # test restricted to k = 0 ran there only and is in run.json there only, with its rate, and
 # that each test ended with its cost (steps, full and partial contact-list builds, wall time,
-# ms per step). The test marked on_request does not run then, but does by its --job; a
-# resumed run keeps its output (and no longer asks for it), a fresh run removes it.
+# ms per step). The test marked on_request does not run then, but does by its --job, and
+# --on-request runs it alone, then the report; a resumed run keeps its output (and no longer
+# asks for it), a fresh run removes it.
 #
 #   cmake -DABRADE=<program> -DINPUT=<file.toml> -DOUT=<dir> -P expect_stages_first.cmake
 
@@ -61,14 +62,34 @@ if(NOT count EQUAL 1 OR NOT entries MATCHES "\"from\": \"iso5\"" OR
                       "${manifest}")
 endif()
 
-if(EXISTS "${OUT}/k0/shear5-on-request" OR
-   NOT messages MATCHES "\\[run\\] k0/shear5-on-request runs on request only: [^\n]+ --job k0/shear5-on-request")
+set(hint "\\[run\\] on request only, not run: k0/shear5-on-request; run them with [^\n]+ ")
+string(APPEND hint "--on-request \\(or one with --job TEST\\)")
+if(EXISTS "${OUT}/k0/shear5-on-request" OR NOT messages MATCHES "${hint}")
   message(FATAL_ERROR "the test on request ran, or its message is missing:\n${messages}")
 endif()
 execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --job k0/shear5-on-request
                 RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
 if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv")
   message(FATAL_ERROR "the test on request did not run by its --job (${code}):\n${messages}")
+endif()
+# --on-request runs the tests on request alone (not even the sample again), then the report.
+file(REMOVE_RECURSE "${OUT}/k0/shear5-on-request")
+file(REMOVE "${OUT}/report.md")
+file(TIMESTAMP "${OUT}/k0/shear5/series.csv" before)
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --on-request --jobs 2
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+file(TIMESTAMP "${OUT}/k0/shear5/series.csv" after)
+string(REGEX MATCHALL "\\[run\\] started [^\n]+" starts "${messages}")
+if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv" OR
+   NOT EXISTS "${OUT}/report.md" OR NOT starts STREQUAL "[run] started k0/shear5-on-request" OR
+   NOT before STREQUAL after OR messages MATCHES "\\[sample\\]")
+  message(FATAL_ERROR "--on-request did not run the test on request alone, then the report "
+                      "(${code}; started: ${starts}):\n${messages}")
+endif()
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --on-request --job k0
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+if(NOT code EQUAL 2 OR NOT messages MATCHES "--job excludes --on-request")
+  message(FATAL_ERROR "--on-request with --job was accepted (${code}):\n${messages}")
 endif()
 
 execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --jobs 2 --resume
