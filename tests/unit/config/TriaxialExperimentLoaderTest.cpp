@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -186,7 +187,7 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(paper.stages[0].pressure, 30e3);
     EXPECT_EQ(paper.stages[1].pressure, 60e3);
     EXPECT_EQ(paper.stages[2].pressure, 120e3);
-    ASSERT_EQ(paper.tests.size(), 12u);
+    ASSERT_EQ(paper.tests.size(), 18u);
     for (std::size_t t = 0; t < 3; ++t) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
@@ -200,21 +201,24 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(slower.deviatorRate, paper.tests[0].deviatorRate / 2);
     EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
     EXPECT_TRUE(slower.onRequest);
-    // Two repeats of each test without wear, on request, their rates 1e-6 apart from the
-    // original's: a different trajectory, the same physics (tools/abrade_plot.py averages them).
+    // Repeats of the tests without wear, on request: NAME-rN has the rates of NAME changed by
+    // +1e-6 (r2), -1e-6 (r3), +2e-6 (r4), -2e-6 (r5): a different trajectory, the same
+    // physics (tools/abrade_plot.py averages them).
     for (std::size_t r = 4; r < paper.tests.size(); ++r) {
         const ShearTestConfig& repeat = paper.tests[r];
-        const ShearTestConfig& original = paper.tests[(r - 4) / 2];
-        EXPECT_EQ(repeat.name, original.name + (r % 2 ? "-r3" : "-r2"));
-        EXPECT_EQ(repeat.fromStage, original.fromStage);
-        EXPECT_EQ(repeat.finalAxialStrain, original.finalAxialStrain);
-        EXPECT_EQ(repeat.stressControlledRatio, original.stressControlledRatio);
-        for (const auto& [changed, rate] :
-             {std::pair{repeat.axialStrainRate, original.axialStrainRate},
-              std::pair{repeat.deviatorRate, original.deviatorRate}}) {
-            EXPECT_NE(changed, rate) << repeat.name;
-            EXPECT_NEAR(std::abs(changed / rate - 1), 1e-6, 1e-12) << repeat.name;
-        }
+        const std::size_t dash = repeat.name.rfind("-r");
+        ASSERT_NE(dash, std::string::npos) << repeat.name;
+        const int number = std::stoi(repeat.name.substr(dash + 2));
+        ASSERT_TRUE(number >= 2 && number <= 5) << repeat.name;
+        const auto original =
+            std::ranges::find(paper.tests, repeat.name.substr(0, dash), &ShearTestConfig::name);
+        ASSERT_NE(original, paper.tests.end()) << repeat.name;
+        const Real change = (number % 2 == 0 ? 1 : -1) * (number <= 3 ? 1e-6 : 2e-6);
+        EXPECT_EQ(repeat.fromStage, original->fromStage);
+        EXPECT_EQ(repeat.finalAxialStrain, original->finalAxialStrain);
+        EXPECT_EQ(repeat.stressControlledRatio, original->stressControlledRatio);
+        EXPECT_NEAR(repeat.axialStrainRate / original->axialStrainRate - 1, change, 1e-12);
+        EXPECT_NEAR(repeat.deviatorRate / original->deviatorRate - 1, change, 1e-12);
         EXPECT_EQ(repeat.wearCoefficients, std::vector<Real>{0.0});
         EXPECT_TRUE(repeat.onRequest);
     }
