@@ -119,8 +119,8 @@ public:
         }
         if (!notRun.empty())
             toStderr(fmt::format("[run] on request only, not run: {}; run them with abrade run {} "
-                                 "--out {} --on-request (or one with --job TEST), then abrade "
-                                 "plot {}",
+                                 "--out {} --on-request, or one with --job SERIES/TEST and then "
+                                 "abrade plot {}",
                                  fmt::join(notRun, ", "), m_options.experiment, m_out.string(),
                                  m_out.string()));
         if (m_options.jobs <= 1)

@@ -63,7 +63,7 @@ if(NOT count EQUAL 1 OR NOT entries MATCHES "\"from\": \"iso5\"" OR
 endif()
 
 set(hint "\\[run\\] on request only, not run: k0/shear5-on-request; run them with [^\n]+ ")
-string(APPEND hint "--on-request \\(or one with --job TEST\\)")
+string(APPEND hint "--on-request, or one with --job SERIES/TEST and then abrade plot ")
 if(EXISTS "${OUT}/k0/shear5-on-request" OR NOT messages MATCHES "${hint}")
   message(FATAL_ERROR "the test on request ran, or its message is missing:\n${messages}")
 endif()
