@@ -132,7 +132,13 @@ function(abrade_sanitized_test_binary target library output)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${target} PRIVATE ABRADE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/${output}"
                                                ABRADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # In batches, as the release tests, the fixtures alone (tests/CMakeLists.txt).
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endfunction()
+set_source_files_properties(${ABRADE_UNIT}/contact/MeshFixtures.cpp
+                            ${ABRADE_UNIT}/io/CheckpointTestSupport.cpp
+                            ${ABRADE_UNIT}/shape/SolidFixtures.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 abrade_sanitized_test_binary(abrade_sanitized_tests abrade_sanitized_engine test-output)
 target_link_libraries(abrade_sanitized_tests PRIVATE abrade_parsers)
 target_precompile_headers(abrade_sanitized_tests PRIVATE <gtest/gtest.h> <Eigen/Core>

@@ -25,7 +25,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace checkpoint_resume_test {
 
 namespace fs = std::filesystem;
 using test::expectSameState;
@@ -165,5 +165,5 @@ TEST(CheckpointResume, ASmallDifferenceInTheRestoredStateIsSeen) {
     EXPECT_FALSE(sameBits(restored.bodies().position, sim.bodies().position));
 }
 
-} // namespace
+} // namespace checkpoint_resume_test
 } // namespace abrade

@@ -9,7 +9,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace chung_ooi_normal_impact_test {
 
 struct ImpactMaterial {
     const char* name;
@@ -116,5 +116,5 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(ImpactMaterial{"aluminium", 70e9, 0.30, 2699, 49.72e-6, 11.37e3, 731.8e-6},
                       ImpactMaterial{"magnesium", 40e9, 0.35, 1800, 52.12e-6, 7.233e3, 767.2e-6}));
 
-} // namespace
+} // namespace chung_ooi_normal_impact_test
 } // namespace abrade

@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace chung_ooi_oblique_impact_test {
 
 constexpr Real kYoung = 380e9, kPoisson = 0.23, kDensity = 4000; // aluminium oxide
 constexpr Real kRadius = 2.5e-3, kFriction = 0.092, kSpeed = 3.9;
@@ -114,5 +114,5 @@ TEST(ChungOoiTest4, GrossSlidingMatchesImpulseSolutionWithinThreePercent) {
         worstRestitution, worstSpin);
 }
 
-} // namespace
+} // namespace chung_ooi_oblique_impact_test
 } // namespace abrade

@@ -11,7 +11,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace local_damping_decay_test {
 
 // Why the ratio is exact. One degree of freedom x with a conservative force f(x) = −U'(x),
 // U(x0) = 0 at the equilibrium, and local damping: m ẍ = f − α |f| sgn(ẋ). Between two
@@ -123,5 +123,5 @@ INSTANTIATE_TEST_SUITE_P(Alpha, LocalDampingDecay,
                          ::testing::Values(DecayCase{0.7, 0.0}, DecayCase{0.3, 0.0},
                                            DecayCase{0.0, 0.5}));
 
-} // namespace
+} // namespace local_damping_decay_test
 } // namespace abrade

@@ -17,7 +17,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace mesh_wall_determinism_test {
 
 using test::sameBits;
 
@@ -81,5 +81,5 @@ TEST(MeshWallDeterminism, OneAndTwoThreadsGiveTheSameBits) {
                 runOne.mostChunksWithContacts, runOne.mostContactsPerGroup);
 }
 
-} // namespace
+} // namespace mesh_wall_determinism_test
 } // namespace abrade

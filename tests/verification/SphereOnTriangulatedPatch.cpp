@@ -22,7 +22,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace sphere_on_triangulated_patch_test {
 
 // Granite-like particles and walls of the same material (physics.md §1, §6).
 const Material kGranite{"granite", 28e9, 0.25, 0.5, 2650, false};
@@ -348,5 +348,5 @@ TEST(SphereOnTriangulatedPatch, MovingPatchDragsASphereLikeAMovingPlane) {
     }
 }
 
-} // namespace
+} // namespace sphere_on_triangulated_patch_test
 } // namespace abrade

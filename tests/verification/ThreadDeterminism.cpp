@@ -18,7 +18,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace thread_determinism_test {
 
 using test::sameBits;
 
@@ -135,5 +135,5 @@ TEST(ThreadDeterminism, OneAndTwoThreadsGiveTheSameBits) {
                 mostSphereContacts, mostWallContacts, sa.kineticEnergy);
 }
 
-} // namespace
+} // namespace thread_determinism_test
 } // namespace abrade

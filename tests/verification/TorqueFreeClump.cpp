@@ -14,7 +14,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace torque_free_clump_test {
 
 constexpr Real kSphereRadius = 5e-3, kDensity = 2650;
 // |ω| ≈ 10 rad/s with dt = 1e-5 s: ω dt ≈ 1e-4 rad per step, a typical DEM rotation
@@ -234,5 +234,5 @@ TEST(TorqueFreeClump, MajorAxisSpinIsStable) {
     expectStable(2);
 }
 
-} // namespace
+} // namespace torque_free_clump_test
 } // namespace abrade

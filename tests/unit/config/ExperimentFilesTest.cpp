@@ -14,7 +14,7 @@
 // same "# expect: <regex>" lines the command-line tests (tests/cli/cli_tests.cmake) use.
 
 namespace abrade {
-namespace {
+namespace experiment_files_test {
 
 const std::filesystem::path kCliDir = std::filesystem::path(ABRADE_SOURCE_DIR) / "tests" / "cli";
 
@@ -71,5 +71,5 @@ TEST(ExperimentFiles, EveryBadFileFailsWithItsExpectedMessage) {
     }
 }
 
-} // namespace
+} // namespace experiment_files_test
 } // namespace abrade

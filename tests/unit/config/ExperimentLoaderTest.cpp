@@ -11,7 +11,7 @@
 #include <string_view>
 
 namespace abrade {
-namespace {
+namespace experiment_loader_test {
 
 constexpr const char* kSource = "demo.toml";
 
@@ -486,5 +486,5 @@ TEST(ExperimentLoader, RejectsAnEmptyDirectory) {
                 "output.directory", "expected a non-empty string, found the string \"\"");
 }
 
-} // namespace
+} // namespace experiment_loader_test
 } // namespace abrade

@@ -6,7 +6,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace toml_characters_test {
 
 using test::inputErrorMessage;
 
@@ -83,5 +83,5 @@ TEST(TomlCharacters, RefusesNonAsciiAfterABackslashInAMultiLineString) {
     EXPECT_EQ(refusal(texts[1]).rfind("chars.toml:3:3:", 0), 0u);
 }
 
-} // namespace
+} // namespace toml_characters_test
 } // namespace abrade

@@ -12,7 +12,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace triaxial_experiment_loader_test {
 
 using test::inputErrorMessage;
 
@@ -303,5 +303,5 @@ TEST(TriaxialExperimentLoader, EachDefectIsReportedAtItsKey) {
     }
 }
 
-} // namespace
+} // namespace triaxial_experiment_loader_test
 } // namespace abrade

@@ -12,7 +12,7 @@
 #include <random>
 
 namespace abrade {
-namespace {
+namespace closest_point_on_triangle_test {
 
 struct Triangle {
     Vec3 a, b, c;
@@ -248,5 +248,5 @@ TEST(SphereBeyondTrianglePlane, RejectsOnlyTrianglesTheClosestPointFindsOutOfRea
     EXPECT_GT(rejected, clear);
 }
 
-} // namespace
+} // namespace closest_point_on_triangle_test
 } // namespace abrade

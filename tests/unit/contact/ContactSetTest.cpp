@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 namespace abrade {
-namespace {
+namespace contact_set_test {
 
 TEST(ContactSet, RebuildCarriesTheHistoryOfKeptPairsAndStartsNewOnesEmpty) {
     ContactSet set;
@@ -33,5 +33,5 @@ TEST(ContactSet, KeysOrderByFirstThenSecond) {
     EXPECT_EQ(keySecond(pairKey(123456, 654321)), 654321);
 }
 
-} // namespace
+} // namespace contact_set_test
 } // namespace abrade

@@ -10,7 +10,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace mesh_contact_list_test {
 
 MeshWallContact oldContact(const Vec3& normal, Real spring) {
     MeshWallContact c;
@@ -185,5 +185,5 @@ TEST(MeshContactList, HistorySurvivesARebuildByKey) {
     }
 }
 
-} // namespace
+} // namespace mesh_contact_list_test
 } // namespace abrade

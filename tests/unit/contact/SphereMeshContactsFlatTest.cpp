@@ -16,7 +16,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace sphere_mesh_contacts_flat_test {
 
 constexpr Real kCell = 0.1;
 // Hertz normal force h_n δ^1.5 (physics.md §1); the stiffness value does not matter.
@@ -243,5 +243,5 @@ TEST(SphereMeshContactsFlat, SlidingAcrossEdgesAndTheHighValenceVertexIsSmooth) 
     }
 }
 
-} // namespace
+} // namespace sphere_mesh_contacts_flat_test
 } // namespace abrade

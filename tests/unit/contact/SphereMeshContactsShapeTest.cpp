@@ -15,7 +15,7 @@
 #include <random>
 
 namespace abrade {
-namespace {
+namespace sphere_mesh_contacts_shape_test {
 
 constexpr Real kCell = 0.1;
 constexpr Real kRoundoff = 64 * std::numeric_limits<Real>::epsilon();
@@ -346,5 +346,5 @@ TEST(SphereMeshContactsShape, NoContactOutOfReach) {
     EXPECT_EQ(test::contactsWithAll(mesh, topology, Vec3(1.2, 1.2, 1.2), 0.35).size(), 1u);
 }
 
-} // namespace
+} // namespace sphere_mesh_contacts_shape_test
 } // namespace abrade

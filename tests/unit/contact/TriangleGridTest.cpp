@@ -17,7 +17,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace triangle_grid_test {
 
 struct NamedMesh {
     std::string name;
@@ -132,5 +132,5 @@ TEST(TriangleGrid, EmptyMeshFindsNothing) {
     EXPECT_TRUE(found.empty());
 }
 
-} // namespace
+} // namespace triangle_grid_test
 } // namespace abrade

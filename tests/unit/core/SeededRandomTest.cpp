@@ -10,7 +10,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace seeded_random_test {
 
 TEST(SeededRandom, UniformIsTheTop53BitsOfTheStandardEngine) {
     // [rand.predef]: the 10000th output of a default-constructed mt19937_64 (seed 5489) is
@@ -91,5 +91,5 @@ TEST(SeededRandom, RotationsAreUniformOverSO3) {
     EXPECT_NEAR(sumCos2 / n, 0.5, 5 * std::sqrt(0.125 / n));
 }
 
-} // namespace
+} // namespace seeded_random_test
 } // namespace abrade

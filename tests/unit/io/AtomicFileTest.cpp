@@ -14,7 +14,7 @@
 #include <unistd.h>
 
 namespace abrade {
-namespace {
+namespace atomic_file_test {
 
 namespace fs = std::filesystem;
 
@@ -133,5 +133,5 @@ TEST(AtomicFileWriter, FullDiskGivesInputErrorWithTheOsText) {
               std::string::npos);
 }
 
-} // namespace
+} // namespace atomic_file_test
 } // namespace abrade

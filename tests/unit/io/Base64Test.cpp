@@ -12,7 +12,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace base64_test {
 
 std::string encodeText(std::string_view text) {
     return encodeBase64(std::as_bytes(std::span<const char>(text.data(), text.size())));
@@ -73,5 +73,5 @@ TEST(Base64, ArbitraryBytesRoundTrip) {
     }
 }
 
-} // namespace
+} // namespace base64_test
 } // namespace abrade

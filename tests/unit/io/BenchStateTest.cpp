@@ -11,7 +11,7 @@
 #include <zlib.h>
 
 namespace abrade {
-namespace {
+namespace bench_state_test {
 
 namespace fs = std::filesystem;
 
@@ -215,5 +215,5 @@ TEST(BenchState, MalformedFilesGiveInputErrorWithFileAndLine) {
     }
 }
 
-} // namespace
+} // namespace bench_state_test
 } // namespace abrade

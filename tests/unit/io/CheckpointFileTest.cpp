@@ -19,7 +19,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace checkpoint_file_test {
 
 namespace fs = std::filesystem;
 using test::inputErrorMessage;
@@ -280,5 +280,5 @@ TEST(CheckpointFile, RefusesAMissingSectionAndSectionsOfTheWrongSize) {
     EXPECT_TRUE(contains(message, "section 'scalars' is corrupted")) << message;
 }
 
-} // namespace
+} // namespace checkpoint_file_test
 } // namespace abrade

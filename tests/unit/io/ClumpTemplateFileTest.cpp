@@ -12,7 +12,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace clump_template_file_test {
 
 namespace fs = std::filesystem;
 
@@ -142,5 +142,5 @@ TEST(ClumpTemplateFile, UnwritableDirectoryIsAnInputError) {
     EXPECT_THROW(saveClumpTemplate(path, randomTemplate()), InputError);
 }
 
-} // namespace
+} // namespace clump_template_file_test
 } // namespace abrade

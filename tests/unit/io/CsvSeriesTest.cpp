@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 namespace abrade {
-namespace {
+namespace csv_series_test {
 
 namespace fs = std::filesystem;
 
@@ -137,5 +137,5 @@ TEST(CsvSeries, MissingDirectoryGivesInputErrorNamingThePath) {
     }
 }
 
-} // namespace
+} // namespace csv_series_test
 } // namespace abrade

@@ -13,7 +13,7 @@
 #include <limits>
 
 namespace abrade {
-namespace {
+namespace fault_files_test {
 
 // A sphere given a NaN velocity; returns the fault of the step after.
 NumericalFault faultOf(Simulation& sim) {
@@ -85,5 +85,5 @@ TEST(FaultFiles, AFolderThatCannotBeWrittenStillGivesTheFaultsMessage) {
     }
 }
 
-} // namespace
+} // namespace fault_files_test
 } // namespace abrade

@@ -8,7 +8,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace line_reader_test {
 
 /// Every line of `text`, read to the end.
 std::vector<std::string> linesOf(std::string_view text) {
@@ -42,5 +42,5 @@ TEST(LineReader, FailNamesTheSourceAndLine) {
     EXPECT_EQ(reader.lineNumber(), 2);
 }
 
-} // namespace
+} // namespace line_reader_test
 } // namespace abrade

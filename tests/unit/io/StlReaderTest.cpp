@@ -15,7 +15,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace stl_reader_test {
 
 namespace fs = std::filesystem;
 using test::binaryStlBytes;
@@ -236,5 +236,5 @@ TEST(StlReader, MissingFileIsAnInputError) {
     EXPECT_NE(message.find(path.string() + ": cannot open"), std::string::npos) << message;
 }
 
-} // namespace
+} // namespace stl_reader_test
 } // namespace abrade

@@ -15,7 +15,7 @@
 #include <filesystem>
 
 namespace abrade {
-namespace {
+namespace stl_writer_test {
 
 std::uint32_t readU32(const std::string& b, std::size_t at) {
     std::uint32_t v = 0;
@@ -71,5 +71,5 @@ TEST(StlWriter, LongHeaderIsCutAndFileIsWrittenAtomically) {
     EXPECT_THROW(writeBinaryStl(dir / "missing" / "box.stl", box, "box"), InputError);
 }
 
-} // namespace
+} // namespace stl_writer_test
 } // namespace abrade

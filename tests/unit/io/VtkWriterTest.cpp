@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 namespace abrade {
-namespace {
+namespace vtk_writer_test {
 
 namespace fs = std::filesystem;
 
@@ -226,5 +226,5 @@ TEST(PvdSeries, MissingDirectoryGivesInputError) {
     }
 }
 
-} // namespace
+} // namespace vtk_writer_test
 } // namespace abrade

@@ -13,7 +13,7 @@
 #include <limits>
 
 namespace abrade {
-namespace {
+namespace cell_servo_test {
 
 constexpr Real kRadius = 0.15, kHeight = 0.45, kSphere = 0.005;
 constexpr int kAround = 16, kRows = 8;
@@ -115,5 +115,5 @@ TEST(MembraneServo, AVertexFollowsTheNormalSpeedOfTheParticleSurfaceItTouches) {
     }
 }
 
-} // namespace
+} // namespace cell_servo_test
 } // namespace abrade

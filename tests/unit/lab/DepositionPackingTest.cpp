@@ -14,7 +14,7 @@
 #include <limits>
 
 namespace abrade {
-namespace {
+namespace deposition_packing_test {
 
 std::vector<ClumpTemplate> ballastShapes(int count, std::uint64_t seed) {
     const ClumpTemplate unit = loadClumpTemplate(ABRADE_SOURCE_DIR "/examples/ballast.clump.txt");
@@ -126,5 +126,5 @@ TEST(DepositionPacking, IsDeterministicForASeed) {
     }
 }
 
-} // namespace
+} // namespace deposition_packing_test
 } // namespace abrade

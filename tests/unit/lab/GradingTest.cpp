@@ -16,7 +16,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace grading_test {
 
 // Sieve size at unit scale of a generated stone is about 0.9 (its width W is 1); any value
 // works, the draws are in sieve size.
@@ -190,5 +190,5 @@ TEST(Grading, TablesThatCannotBeMetSayWhy) {
     EXPECT_NE(m.find("0 particles"), std::string::npos) << m;
 }
 
-} // namespace
+} // namespace grading_test
 } // namespace abrade

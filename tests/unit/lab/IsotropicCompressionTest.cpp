@@ -16,7 +16,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace isotropic_compression_test {
 
 TEST(IsotropicCompression, MembraneAndPlatensReachThePressure) {
     const std::filesystem::path folder =
@@ -109,5 +109,5 @@ TEST(IsotropicCompression, AWornStageContinuedFromItsCheckpointEndsTheSameBitFor
                  std::invalid_argument);
 }
 
-} // namespace
+} // namespace isotropic_compression_test
 } // namespace abrade

@@ -16,7 +16,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace sample_preparation_test {
 
 using test::smallSample;
 
@@ -207,5 +207,5 @@ TEST(SamplePreparation, TheSampleCheckpointContinuesBitForBit) {
     EXPECT_EQ(platenStresses(*sample.sim, sample.cell), platenStresses(*loaded.sim, loaded.cell));
 }
 
-} // namespace
+} // namespace sample_preparation_test
 } // namespace abrade

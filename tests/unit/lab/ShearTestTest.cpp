@@ -15,7 +15,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace shear_test_test {
 
 // The rows of `test` run on the compressed small sample.
 std::vector<ShearMeasurement> shearRows(PreparedSample& sample, const ShearTestConfig& test,
@@ -155,5 +155,5 @@ TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
     EXPECT_EQ(resumed.test.rows, state.rows);
 }
 
-} // namespace
+} // namespace shear_test_test
 } // namespace abrade

@@ -11,7 +11,7 @@
 #include <limits>
 
 namespace abrade {
-namespace {
+namespace stage_fault_test {
 
 constexpr Real kDt = 1e-5;
 
@@ -97,5 +97,5 @@ TEST(StageFault, TheFaultFilesHoldTheStateAtTheFaultAndAreNamedInTheMessage) {
     }
 }
 
-} // namespace
+} // namespace stage_fault_test
 } // namespace abrade

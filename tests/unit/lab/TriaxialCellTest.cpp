@@ -13,7 +13,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace triaxial_cell_test {
 
 constexpr Real kRadius = 0.15, kHeight = 0.45;
 
@@ -116,5 +116,5 @@ TEST(TriaxialCell, EndRingsRideWithThePlatens) {
     EXPECT_EQ(sim.planes()[cell.bottom].point.z(), 0.0);
 }
 
-} // namespace
+} // namespace triaxial_cell_test
 } // namespace abrade

@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 namespace abrade {
-namespace {
+namespace triaxial_sequence_test {
 
 void quiet(const std::string&) {}
 
@@ -68,5 +68,5 @@ TEST(TriaxialSequence, ARunningCheckpointWithoutItsStagesStateIsRefused) {
     EXPECT_FALSE(std::filesystem::exists(stageCheckpointPath(series, config.stages[0])));
 }
 
-} // namespace
+} // namespace triaxial_sequence_test
 } // namespace abrade

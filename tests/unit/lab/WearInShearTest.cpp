@@ -11,7 +11,7 @@
 #include <cstdio>
 
 namespace abrade {
-namespace {
+namespace wear_in_shear_test {
 
 struct WornShear {
     std::vector<ShearMeasurement> rows;
@@ -93,5 +93,5 @@ TEST(WearInShear, AFiveTimesSmallerBatchChangesLittle) {
     EXPECT_LT(largestRatioChange, 0.05);
 }
 
-} // namespace
+} // namespace wear_in_shear_test
 } // namespace abrade

@@ -6,7 +6,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace rayleigh_time_step_test {
 
 /// Rayleigh wave speed over shear wave speed, xi = c_R / c_s, for Poisson ratio `nu`: the root
 /// in (0, 1) of the Rayleigh equation written as a cubic in x = xi^2,
@@ -60,5 +60,5 @@ TEST(RayleighTimeStep, ScalesWithRadiusAndWaveSpeed) {
     EXPECT_NEAR(rayleighTimeStep(0.01, 28e9, 0.25, 4 * 2650) / base, 2.0, 1e-14);
 }
 
-} // namespace
+} // namespace rayleigh_time_step_test
 } // namespace abrade

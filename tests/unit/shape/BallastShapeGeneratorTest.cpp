@@ -19,7 +19,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace ballast_shape_generator_test {
 
 // Largest distance of a vertex beyond the plane of any triangle, in units of the size:
 // 0 (to rounding) for a convex surface.
@@ -164,5 +164,5 @@ TEST(BallastShapeGenerator, RejectsOutOfRangeParameters) {
     expectNamed(p, "cutDepthSpread");
 }
 
-} // namespace
+} // namespace ballast_shape_generator_test
 } // namespace abrade

@@ -17,7 +17,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace clump_fitter_test {
 
 using namespace abrade::test;
 
@@ -231,5 +231,5 @@ TEST(ClumpFitter, OptionsOutOfRangeAreInputErrors) {
     EXPECT_THROW(fitClump(mesh, huge), InputError);
 }
 
-} // namespace
+} // namespace clump_fitter_test
 } // namespace abrade

@@ -11,7 +11,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace clump_template_test {
 
 /// An elongated 5-sphere clump (m) symmetric under reflection in each coordinate plane, so
 /// that its centroid is the origin and its principal axes are x (smallest moment), y, z.
@@ -149,5 +149,5 @@ TEST(ClumpTemplate, RejectsBadInput) {
     EXPECT_THROW(makeClumpTemplate(std::vector<Sphere>{{Vec3::Zero(), -0.01}}), InputError);
 }
 
-} // namespace
+} // namespace clump_template_test
 } // namespace abrade

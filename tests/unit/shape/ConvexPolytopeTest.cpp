@@ -12,7 +12,7 @@
 #include <cmath>
 
 namespace abrade {
-namespace {
+namespace convex_polytope_test {
 
 TEST(ConvexPolytope, BoxIsClosedWithItsVolume) {
     const ConvexPolytope box(Vec3(1.0, 2.0, 3.0));
@@ -66,5 +66,5 @@ TEST(ConvexPolytope, MissingAndSwallowingPlanes) {
     EXPECT_THROW(ConvexPolytope(Vec3(1, 0, 1)), InputError);
 }
 
-} // namespace
+} // namespace convex_polytope_test
 } // namespace abrade

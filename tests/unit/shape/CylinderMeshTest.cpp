@@ -7,7 +7,7 @@
 #include <cmath>
 
 namespace abrade {
-namespace {
+namespace cylinder_mesh_test {
 
 TEST(CylinderMesh, PaperMembraneHas4320OutwardFacetsOnTheCylinder) {
     const Real radius = 0.15, height = 0.45;
@@ -27,5 +27,5 @@ TEST(CylinderMesh, PaperMembraneHas4320OutwardFacetsOnTheCylinder) {
     }
 }
 
-} // namespace
+} // namespace cylinder_mesh_test
 } // namespace abrade

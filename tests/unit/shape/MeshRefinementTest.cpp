@@ -17,7 +17,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace mesh_refinement_test {
 
 Real smallestAngle(const TriangleMesh& mesh) {
     Real least = std::numeric_limits<Real>::infinity();
@@ -81,5 +81,5 @@ TEST(MeshRefinement, RejectsOpenSurface) {
     EXPECT_THROW(refineLongestEdges(open, 100), InputError);
 }
 
-} // namespace
+} // namespace mesh_refinement_test
 } // namespace abrade

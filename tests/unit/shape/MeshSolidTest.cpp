@@ -13,7 +13,7 @@
 #include <string>
 
 namespace abrade {
-namespace {
+namespace mesh_solid_test {
 
 namespace fs = std::filesystem;
 using namespace abrade::test;
@@ -226,5 +226,5 @@ TEST(MeshSolid, SubdivisionKeepsTheSolid) {
         1e-12);
 }
 
-} // namespace
+} // namespace mesh_solid_test
 } // namespace abrade

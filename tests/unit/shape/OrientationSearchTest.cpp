@@ -18,7 +18,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace orientation_search_test {
 
 // The searches stop at a 1e-9 rad step; at the kinked optimum of a box the value then lies
 // within about (size) × 1e-9 of the exact one. 1e-8 relative leaves room for the slope.
@@ -151,5 +151,5 @@ TEST(OrientationSearch, RejectsEmptySetsAndBadOptions) {
     EXPECT_THROW(smallestSquareAperture(set, bad), InputError);
 }
 
-} // namespace
+} // namespace orientation_search_test
 } // namespace abrade

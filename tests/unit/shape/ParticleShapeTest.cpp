@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace particle_shape_test {
 
 const Vec3 kShift(0.3, -0.2, 0.7);
 
@@ -154,5 +154,5 @@ TEST(ParticleShape, FlakinessAndShapeIndexOfBoxes) {
     EXPECT_THROW(flakinessIndex(c, std::vector<Real>{1.0}), InputError);
 }
 
-} // namespace
+} // namespace particle_shape_test
 } // namespace abrade

@@ -10,7 +10,7 @@
 #include <utility>
 
 namespace abrade {
-namespace {
+namespace triangle_mesh_test {
 
 using EdgeKey = std::pair<std::int32_t, std::int32_t>;
 
@@ -148,5 +148,5 @@ TEST(TriangleCross, NeedleKeepsAnAccurateNormal) {
     EXPECT_LT(static_cast<double>(err / ref.norm()), 1e-12);
 }
 
-} // namespace
+} // namespace triangle_mesh_test
 } // namespace abrade

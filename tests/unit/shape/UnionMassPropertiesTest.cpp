@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace union_mass_properties_test {
 
 constexpr Real kPi = std::numbers::pi;
 
@@ -268,5 +268,5 @@ TEST(UnionMassProperties, BadInputMessageNamesTheSphere) {
     }
 }
 
-} // namespace
+} // namespace union_mass_properties_test
 } // namespace abrade

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 namespace abrade {
-namespace {
+namespace body_motion_test {
 
 using test::granite;
 
@@ -124,5 +124,5 @@ TEST(TimeStep, TheFactorInUseKeepsTheStep) {
     EXPECT_DOUBLE_EQ(sim.currentTimeStep(), 0.3 * sim.criticalTimeStep());
 }
 
-} // namespace
+} // namespace body_motion_test
 } // namespace abrade

@@ -14,7 +14,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace mesh_clearance_test {
 
 using test::fixedSkinAndStep;
 using test::granite;
@@ -91,5 +91,5 @@ TEST(MeshClearance, ASpinningClumpTouchesAtTheStepItsEndReachesTheMesh) {
     EXPECT_LT(steps, 2000);
 }
 
-} // namespace
+} // namespace mesh_clearance_test
 } // namespace abrade

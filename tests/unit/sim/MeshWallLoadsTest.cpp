@@ -21,7 +21,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace mesh_wall_loads_test {
 
 const Material kGranite{"granite", 28e9, 0.25, 0.5, 2650, false};
 constexpr Real kRadius = 10e-3, kTimeStep = 1e-6, kCell = 8e-3;
@@ -301,5 +301,5 @@ TEST(MeshWallLoads, SpringIsHandedOnOverAConvexRidge) {
                 changes, worstNormal, worstSpring, lowest);
 }
 
-} // namespace
+} // namespace mesh_wall_loads_test
 } // namespace abrade

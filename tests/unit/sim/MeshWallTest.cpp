@@ -22,7 +22,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace mesh_wall_test {
 
 const Material kGranite{"granite", 28e9, 0.25, 0.5, 2650, false};
 constexpr Real kRadius = 10e-3;
@@ -219,5 +219,5 @@ TEST(MeshWall, MeshContactsCountAsWallContactsInStatsAndTimeStep) {
     EXPECT_LT(critical[1], 0.9 * rayleigh);
 }
 
-} // namespace
+} // namespace mesh_wall_test
 } // namespace abrade

@@ -14,7 +14,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace partial_rebuild_test {
 
 using test::fixedSkinAndStep;
 using test::granite;
@@ -244,5 +244,5 @@ TEST(PartialRebuild, AFewFastBodiesAreRebuiltTogetherAndManyTakeAFullBuild) {
     EXPECT_EQ(all.partial, 0);
 }
 
-} // namespace
+} // namespace partial_rebuild_test
 } // namespace abrade

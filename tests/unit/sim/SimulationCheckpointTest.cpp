@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace simulation_checkpoint_test {
 
 namespace fs = std::filesystem;
 using test::inputErrorMessage;
@@ -142,5 +142,5 @@ TEST(SimulationCheckpoint, RefusesIdsOutOfRange) {
     EXPECT_TRUE(contains(message, "section 'sim.meshes' is corrupted")) << message;
 }
 
-} // namespace
+} // namespace simulation_checkpoint_test
 } // namespace abrade

@@ -14,7 +14,7 @@
 #include <numbers>
 
 namespace abrade {
-namespace {
+namespace state_check_test {
 
 constexpr Real kDt = 1e-5;
 constexpr Real kRadius = 0.01;
@@ -182,5 +182,5 @@ TEST(StateCheck, AStageIsNamedFirstInTheMessage) {
     }
 }
 
-} // namespace
+} // namespace state_check_test
 } // namespace abrade

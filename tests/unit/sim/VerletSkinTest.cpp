@@ -13,7 +13,7 @@
 #include <stdexcept>
 
 namespace abrade {
-namespace {
+namespace verlet_skin_test {
 
 using test::fixedSkinAndStep;
 using test::granite;
@@ -167,5 +167,5 @@ TEST(ContactMembers, MembersOutsideEveryContactArePlacedWhenTheSpheresAreRead) {
     }
 }
 
-} // namespace
+} // namespace verlet_skin_test
 } // namespace abrade

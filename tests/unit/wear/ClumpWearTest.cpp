@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <numbers>
 
-using namespace abrade;
+namespace clump_wear_test {
 
-namespace {
+using namespace abrade;
 
 using test::granite;
 
@@ -91,8 +91,6 @@ struct SlidingPair {
         return 4.0 / 3.0 * eStar * std::sqrt(r);
     }
 };
-
-} // namespace
 
 TEST(ClumpWear, SlidingClumpLosesArchardVolumeOfTheDistanceSlid) {
     SlidingPair pair;
@@ -337,3 +335,5 @@ TEST(ClumpWear, RejectsBadSettings) {
     s.realiseInterval = 150; // not a multiple of the pass interval
     EXPECT_THROW(ClumpWear(pair.sim, s), std::invalid_argument);
 }
+
+} // namespace clump_wear_test

@@ -10,7 +10,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace removed_region_test {
 
 constexpr Real kPi = std::numbers::pi;
 
@@ -107,5 +107,5 @@ TEST(RemovedRegion, RejectsImpossibleRemovals) {
     EXPECT_THROW(withRegionRemoved(ball, RemovedRegion{}, 0.0), InputError);
 }
 
-} // namespace
+} // namespace removed_region_test
 } // namespace abrade

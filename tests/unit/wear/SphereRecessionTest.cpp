@@ -17,7 +17,7 @@
 #include <vector>
 
 namespace abrade {
-namespace {
+namespace sphere_recession_test {
 
 constexpr Real kPi = std::numbers::pi;
 
@@ -396,5 +396,5 @@ TEST(SphereRecession, DISABLED_Timing) {
     }
 }
 
-} // namespace
+} // namespace sphere_recession_test
 } // namespace abrade
