@@ -187,7 +187,7 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(paper.stages[0].pressure, 30e3);
     EXPECT_EQ(paper.stages[1].pressure, 60e3);
     EXPECT_EQ(paper.stages[2].pressure, 120e3);
-    ASSERT_EQ(paper.tests.size(), 18u);
+    ASSERT_EQ(paper.tests.size(), 20u);
     for (std::size_t t = 0; t < 3; ++t) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
