@@ -117,6 +117,18 @@ public:
             }
             if (!done) pending.push_back(&job);
         }
+        if (m_options.onRequest)
+            for (const Job* job : pending) {
+                const ShearTestConfig& test = m_config.tests[std::size_t(job->test)];
+                const std::filesystem::path state =
+                    stageCheckpointPath(m_series[job->series], m_config.stages[test.fromStage]);
+                if (!std::filesystem::exists(state))
+                    throw InputError(fmt::format(
+                        "{}: --on-request: {} starts from {}, which does not exist; expected "
+                        "the states of a run of the whole file (abrade run {} --out {})",
+                        m_options.experiment, job->id, state.string(), m_options.experiment,
+                        m_out.string()));
+            }
         if (!notRun.empty())
             toStderr(fmt::format("[run] on request only, not run: {}; run them with abrade run {} "
                                  "--out {} --on-request, or one with --job SERIES/TEST and then "

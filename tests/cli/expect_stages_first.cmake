@@ -86,6 +86,14 @@ if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/k0/shear5-on-request/series.csv" OR
   message(FATAL_ERROR "--on-request did not run the test on request alone, then the report "
                       "(${code}; started: ${starts}):\n${messages}")
 endif()
+# Without the states of a run of the whole file it says so, and runs nothing.
+execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}-empty" --on-request
+                RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
+if(NOT code EQUAL 2 OR NOT messages MATCHES "--on-request: k0/shear5-on-request starts from [^\n]+iso5.ckpt, which does not exist" OR
+   EXISTS "${OUT}-empty/k0/shear5-on-request")
+  message(FATAL_ERROR "--on-request without states did not fail clearly (${code}):\n${messages}")
+endif()
+file(REMOVE_RECURSE "${OUT}-empty")
 execute_process(COMMAND "${ABRADE}" run "${INPUT}" --out "${OUT}" --on-request --job k0
                 RESULT_VARIABLE code ERROR_VARIABLE messages TIMEOUT 300)
 if(NOT code EQUAL 2 OR NOT messages MATCHES "--job excludes --on-request")
