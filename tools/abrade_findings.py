@@ -94,12 +94,17 @@ def _largest_deviation(curves):
     return np.abs(curves - mean), mean
 
 
+def late_rows(test):
+    """The rows beyond COMPARE_FROM, where scatter is measured (all rows when fewer than two
+    go beyond it)."""
+    rows = test.axial >= COMPARE_FROM
+    return rows if rows.sum() >= 2 else np.ones_like(rows)
+
+
 def ratio_scatter(test):
     """Rms scatter of the raw q/p about its ±4-point moving average beyond COMPARE_FROM, as a
     fraction of the mean q/p there: the noise of the sample's force network."""
-    rows = test.axial >= COMPARE_FROM
-    if rows.sum() < 2:
-        rows = test.axial >= 0
+    rows = late_rows(test)
     raw = test.column("stress_ratio")[rows]
     smooth = test.smoothed("stress_ratio")[rows]
     return float(np.sqrt(np.mean((raw - smooth) ** 2)) / np.mean(smooth))
@@ -109,10 +114,9 @@ def replicate_scatter(test):
     """(rms, largest) deviation of each run's q/p (±4-point moving average) from the mean of
     the runs of an ensemble, relative to the mean, beyond COMPARE_FROM: the scatter between
     runs of one sample that differ at the rounding level."""
-    late = test.axial[test.axial >= COMPARE_FROM]
-    if late.size < 2:
-        late = test.axial
-    mean = on_grid(test, "stress_ratio", late)
+    rows = late_rows(test)
+    late = test.axial[rows]
+    mean = test.smoothed("stress_ratio")[rows]
     relative = np.array([on_grid(run, "stress_ratio", late) / mean - 1 for run in test.runs])
     return float(np.sqrt(np.mean(relative ** 2))), float(np.max(np.abs(relative)))
 
