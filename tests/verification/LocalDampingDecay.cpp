@@ -1,5 +1,7 @@
 /// Local damping (physics.md §2) on a one-degree-of-freedom Hertz oscillator: the energy
-/// above equilibrium at successive turning points must fall by exactly (1−α)/(1+α).
+/// above equilibrium at successive turning points must fall by exactly (1−α)/(1+α), and the
+/// damping work the simulation measures (Simulation::dampingWorkOfLastStep) must be the
+/// energy lost.
 
 #include "abrade/sim/Simulation.hpp"
 
@@ -46,8 +48,14 @@ Real hertzConstant() {
     return (4.0 / 3.0) * eStar * std::sqrt(kRadius);
 }
 
-/// Overlaps at the turning points, the release first.
-std::vector<Real> turningOverlaps(const DecayCase& c) {
+/// What a release measured: the overlaps at the turning points (the release first), and at
+/// the end the overlap, the kinetic energy and the damping work summed over the steps.
+struct DecayRun {
+    std::vector<Real> overlaps;
+    Real finalOverlap = 0, finalKineticEnergy = 0, dampingWork = 0;
+};
+
+DecayRun releasedClump(const DecayCase& c) {
     const Real release = c.releaseOverlap * equilibriumOverlap(hertzConstant());
     SimulationSettings settings;
     settings.damping = c.alpha;
@@ -70,11 +78,15 @@ std::vector<Real> turningOverlaps(const DecayCase& c) {
     d.material = rock;
     const BodyId body = sim.addBody(d);
     sim.setAppliedLoad(body, Vec3(0, 0, -kLoad));
+    sim.trackDampingWork(true);
 
-    std::vector<Real> overlaps{release};
+    DecayRun run;
+    std::vector<Real>& overlaps = run.overlaps;
+    overlaps.push_back(release);
     std::vector<Real> history; // δ of every step
     while (int(overlaps.size()) <= kTurningPoints && history.size() < 100'000) {
         sim.step();
+        run.dampingWork += sim.dampingWorkOfLastStep();
         EXPECT_EQ(sim.wallContacts().size(), 1u);
         history.push_back(sim.wallContacts().output[0].overlap);
         const std::size_t n = history.size();
@@ -87,21 +99,27 @@ std::vector<Real> turningOverlaps(const DecayCase& c) {
     const BodyStore& b = sim.bodies();
     EXPECT_EQ(b.velocity[body].head<2>().norm(), 0.0) << "the motion must stay vertical";
     EXPECT_EQ(b.angularVelocity[body].norm(), 0.0) << "no torque, no spin";
-    return overlaps;
+    run.finalOverlap = history.back();
+    run.finalKineticEnergy = 0.5 * b.mass[body] * b.velocity[body].squaredNorm();
+    return run;
+}
+
+/// U(δ) − U(δ0) of the sphere pressed by the load.
+Real energyAboveEquilibrium(Real delta) {
+    const Real h = hertzConstant();
+    const Real delta0 = equilibriumOverlap(h);
+    return 0.4 * h * (std::pow(delta, 2.5) - std::pow(delta0, 2.5)) - kLoad * (delta - delta0);
 }
 
 class LocalDampingDecay : public ::testing::TestWithParam<DecayCase> {};
 
 TEST_P(LocalDampingDecay, TurningPointEnergyFallsByTheExactRatio) {
     const Real alpha = GetParam().alpha;
-    const std::vector<Real> overlaps = turningOverlaps(GetParam());
+    const std::vector<Real> overlaps = releasedClump(GetParam()).overlaps;
     ASSERT_EQ(int(overlaps.size()), kTurningPoints + 1);
 
-    const Real h = hertzConstant();
-    const Real delta0 = equilibriumOverlap(h);
-    auto energy = [&](Real delta) {
-        return 0.4 * h * (std::pow(delta, 2.5) - std::pow(delta0, 2.5)) - kLoad * (delta - delta0);
-    };
+    const Real delta0 = equilibriumOverlap(hertzConstant());
+    const auto energy = energyAboveEquilibrium;
     const Real want = (1 - alpha) / (1 + alpha);
     Real worst = 0;
     for (int i = 1; i <= kTurningPoints; ++i) {
@@ -115,6 +133,23 @@ TEST_P(LocalDampingDecay, TurningPointEnergyFallsByTheExactRatio) {
     std::printf("local damping alpha = %.1f: U ratio at %d turning points within %.3g of "
                 "(1-alpha)/(1+alpha) = %.6f\n",
                 alpha, kTurningPoints, worst, want);
+}
+
+// Energy balance: what the release had above the equilibrium and is no longer there, as
+// potential or kinetic energy, is what the damping took out. Measured: within 4e-7 at
+// α = 0.7 and 0.3; with the damping load's work taken against the on-step velocity estimate
+// (v + ½ a Δt, the one that sets its sign) instead of the mean velocity over the step, 3e-3.
+TEST_P(LocalDampingDecay, TheDampingWorkIsTheEnergyLost) {
+    const DecayRun run = releasedClump(GetParam());
+    const Real lost = energyAboveEquilibrium(run.overlaps.front()) -
+                      energyAboveEquilibrium(run.finalOverlap) - run.finalKineticEnergy;
+    if (GetParam().alpha == 0) {
+        EXPECT_EQ(run.dampingWork, 0.0);
+        return;
+    }
+    std::printf("alpha = %.1f: damping work %.6g J, energy lost %.6g J (%.2g)\n", GetParam().alpha,
+                run.dampingWork, lost, run.dampingWork / lost - 1);
+    EXPECT_NEAR(run.dampingWork / lost, 1.0, 1e-5);
 }
 
 // Released just touching (δ = 0). The control α = 0 keeps its energy (ratio 1), so it

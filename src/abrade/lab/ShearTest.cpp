@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <string_view>
 
 namespace abrade {
 
@@ -73,6 +74,15 @@ private:
     Real m_density;
 };
 
+/// The value of `column` in the last row of `state`; 0 before the first row.
+Real lastRowValue(const ShearTestState& state, std::string_view column) {
+    const std::vector<std::string> columns = shearColumns();
+    const std::size_t index =
+        std::size_t(std::find(columns.begin(), columns.end(), column) - columns.begin());
+    if (state.rows.empty()) return 0;
+    return state.rows[state.rows.size() - columns.size() + index];
+}
+
 } // namespace
 
 std::vector<std::string> shearColumns() {
@@ -92,7 +102,9 @@ std::vector<std::string> shearColumns() {
             "time",
             "mass_lost_total_pct",
             "mass_pending_pct",
-            "sphere_pairs_per_contact"};
+            "sphere_pairs_per_contact",
+            "damping_work",
+            "boundary_work"};
 }
 
 std::vector<double> shearRow(const ShearMeasurement& m) {
@@ -112,7 +124,9 @@ std::vector<double> shearRow(const ShearMeasurement& m) {
             m.time,
             m.massLostTotalPercent,
             m.massPendingPercent,
-            m.spherePairsPerContact};
+            m.spherePairsPerContact,
+            m.dampingWork,
+            m.boundaryWork};
 }
 
 void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConfig& test,
@@ -134,19 +148,26 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     const std::int64_t firstStep = sim.stepCount(), firstBuild = sim.buildCount(),
                        firstPartialBuild = sim.partialBuildCount();
     const Real firstStrain = gauge.axialStrain(sim);
+    // The energy columns: the work of the steps since the last row, added to that row's sums.
+    // Zero at every checkpoint (taken just after a row), so a resumed test loses none of it.
+    sim.trackDampingWork(true);
+    Real dampingSinceRow = 0, boundarySinceRow = 0;
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
-    auto maybeMeasure = [&](bool force, const char* part) {
+    auto maybeMeasure = [&](bool force, const char* part) -> bool {
         const Real strain = gauge.axialStrain(sim);
         if (outputs.frame && outputs.frameInterval > 0 && strain >= state.nextFrame) {
             outputs.frame(state.frames++);
             while (state.nextFrame <= strain)
                 state.nextFrame += outputs.frameInterval;
         }
-        if (!force && strain < state.nextOutput) return;
+        if (!force && strain < state.nextOutput) return false;
         const Real dt = sim.time() - state.lastTime;
         const Real rate = dt > 0 ? (strain - state.lastStrain) / dt : test.axialStrainRate;
-        const ShearMeasurement m = gauge.measure(sim, membrane, rate);
+        ShearMeasurement m = gauge.measure(sim, membrane, rate);
+        m.dampingWork = lastRowValue(state, "damping_work") + dampingSinceRow;
+        m.boundaryWork = lastRowValue(state, "boundary_work") + boundarySinceRow;
+        dampingSinceRow = boundarySinceRow = 0;
         const std::vector<double> row = shearRow(m);
         state.rows.insert(state.rows.end(), row.begin(), row.end());
         outputs.measure(m);
@@ -171,17 +192,24 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
                 m.inertialNumber, m.massLostPercent, sim.currentTimeStep(), stepsPerSecond,
                 left < 120 ? fmt::format("{:.0f} s", left) : fmt::format("{:.0f} min", left / 60)));
         }
+        return true;
     };
     auto stepAndWear = [&] {
         sim.step();
+        dampingSinceRow += sim.dampingWorkOfLastStep();
+        boundarySinceRow += boundaryPower(sim, cell) * sim.currentTimeStep();
         wear.afterStep(sim);
     };
-    // Every checkpointInterval steps, at the end of a loop turn (where a resumed test
-    // continues from).
-    auto maybeCheckpoint = [&] {
-        if (outputs.checkpoint && outputs.checkpointInterval > 0 &&
-            sim.stepCount() % outputs.checkpointInterval == 0)
-            outputs.checkpoint(state);
+    // At the first row after every checkpointInterval steps, at the end of a loop turn (where
+    // a resumed test continues from).
+    const std::int64_t interval = std::max<std::int64_t>(outputs.checkpointInterval, 1);
+    std::int64_t nextCheckpoint = (sim.stepCount() / interval + 1) * interval;
+    auto maybeCheckpoint = [&](bool rowWritten) {
+        if (!rowWritten || !outputs.checkpoint || outputs.checkpointInterval <= 0 ||
+            sim.stepCount() < nextCheckpoint)
+            return;
+        outputs.checkpoint(state);
+        nextCheckpoint = (sim.stepCount() / interval + 1) * interval;
     };
     if (state.part == kStart) {
         maybeMeasure(true, "start");
@@ -194,7 +222,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         const Real target = pressure + test.deviatorRate * (sim.time() - state.stressStart);
         membrane.drive(sim, pressure, topPlatenServoSpeed(sim, cell, target, servo));
         stepAndWear();
-        maybeMeasure(false, "stress-controlled");
+        const bool rowWritten = maybeMeasure(false, "stress-controlled");
         const auto [bottom, top] = platenStresses(sim, cell);
         const Real sigma1 = 0.5 * (bottom + top);
         const Real ratio = (sigma1 - pressure) / ((sigma1 + 2 * pressure) / 3);
@@ -204,7 +232,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
                 "test '{}': the stress-controlled part did not reach q/p = {:.3g} within "
                 "{:.3g} s (q/p = {:.3g}); lower stress_controlled_ratio",
                 test.name, test.stressControlledRatio, kMaxStressControlledTime, ratio));
-        maybeCheckpoint();
+        maybeCheckpoint(rowWritten);
     }
 
     // Strain-controlled: the top platen at −ε̇ h0.
@@ -212,8 +240,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     while (state.part == kStrainControlled && gauge.axialStrain(sim) < test.finalAxialStrain) {
         membrane.drive(sim, pressure, speed);
         stepAndWear();
-        maybeMeasure(false, "strain-controlled");
-        maybeCheckpoint();
+        maybeCheckpoint(maybeMeasure(false, "strain-controlled"));
     }
     if (state.part != kDone) {
         wear.flush(sim);
@@ -232,6 +259,7 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
             steps > 0 ? 1e3 * wall / Real(steps) : 0));
     }
     setCellMotion(sim, cell, 0, {});
+    sim.trackDampingWork(false);
 }
 
 } // namespace abrade

@@ -39,6 +39,11 @@ struct ShearMeasurement {
     Real massPendingPercent = 0;
     /// ParticleContacts::spherePairsPerContact: how many member pairs carry a contact.
     Real spherePairsPerContact = 0;
+    /// Energy the local damping has taken out of the particles since the test began, J.
+    Real dampingWork = 0;
+    /// Work the platens and the membrane have done on the particles since the test began, J
+    /// (TriaxialCell's boundaryPower over the steps).
+    Real boundaryWork = 0;
 };
 
 /// The columns of a test's series.csv, in ShearMeasurement's order.
@@ -82,9 +87,11 @@ struct ShearTestOutputs {
     FrameSink frame;
     /// Axial strain between two frames (fraction); 0: no frames.
     Real frameInterval = 0;
-    /// Called every checkpointInterval steps of the simulation with the test's state.
+    /// Called with the test's state at the first row after every checkpointInterval steps of
+    /// the simulation (just after a row, the work columns' sums since the last row are zero,
+    /// so the rows hold all of the test's state).
     std::function<void(const ShearTestState&)> checkpoint;
-    /// Steps between two checkpoint calls; 0: none.
+    /// Steps between two checkpoint calls (at least); 0: none.
     std::int64_t checkpointInterval = 0;
 };
 

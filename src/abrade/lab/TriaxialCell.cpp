@@ -36,6 +36,16 @@ std::pair<Real, Real> platenStresses(const Simulation& sim, const TriaxialCell& 
     return {-sim.planes()[cell.bottom].force.z() / area, sim.planes()[cell.top].force.z() / area};
 }
 
+Real boundaryPower(const Simulation& sim, const TriaxialCell& cell) {
+    Real power = 0;
+    for (const PlaneId platen : {cell.bottom, cell.top})
+        power -= sim.planes()[platen].force.dot(sim.planes()[platen].velocity);
+    const MeshWall& membrane = sim.meshes()[cell.membrane];
+    for (std::size_t v = 0; v < membrane.vertexForces.size(); ++v)
+        power -= membrane.vertexForces[v].dot(membrane.vertexVelocities[v]);
+    return power;
+}
+
 void setCellMotion(Simulation& sim, const TriaxialCell& cell, Real topSpeed,
                    std::span<const Vec3> servoVelocities) {
     const std::size_t count = std::size_t(cell.around) * std::size_t(cell.rows + 1);

@@ -36,6 +36,13 @@ Real platenArea(const TriaxialCell& cell);
 /// {bottom, top}.
 std::pair<Real, Real> platenStresses(const Simulation& sim, const TriaxialCell& cell);
 
+/// The power the walls of the cell put into the particles in the last step, W: the platens'
+/// and membrane vertices' velocities against the forces the particles exert on them
+/// (−Σ F·v; positive when the cell compresses the sample). A membrane vertex's force is its
+/// share of the contact forces on its facets, which moves with it to first order in the
+/// contact point's barycentric weights.
+Real boundaryPower(const Simulation& sim, const TriaxialCell& cell);
+
 /// The axial velocity of membrane vertex v when the top platen moves at topSpeed (bottom
 /// fixed): its ring's share ring/rows of the platen's, so the end rings ride with the platens.
 inline Vec3 ringAxialVelocity(const TriaxialCell& cell, std::size_t v, Real topSpeed) {

@@ -17,11 +17,22 @@ namespace {
 // F_i ← F_i − α |F_i| sgn(v_i), with the on-step velocity estimate v + ½ a Δt.
 // (copysign differs from sgn only when the estimate is exactly ±0, where YADE's sgn gives
 // no damping; that needs v_i + ½ a_i Δt to cancel exactly, which has measure zero.)
-inline void dampComponents(Vec3& load, const Vec3& velocity, const Vec3& acceleration, Real alpha,
+// Returns the damping load added.
+inline Vec3 dampComponents(Vec3& load, const Vec3& velocity, const Vec3& acceleration, Real alpha,
                            Real dt) {
+    Vec3 damping;
     for (int i = 0; i < 3; ++i)
-        load[i] -=
-            std::copysign(alpha * std::abs(load[i]), velocity[i] + 0.5 * dt * acceleration[i]);
+        damping[i] =
+            -std::copysign(alpha * std::abs(load[i]), velocity[i] + 0.5 * dt * acceleration[i]);
+    load += damping;
+    return damping;
+}
+
+// The work a damping load takes out over a step, J: the load against the mean of the
+// velocities before and after the kick, the leapfrog's displacement around the step's
+// position (so that it balances the energy to second order in Δt).
+inline Real dampingWorkOf(const Vec3& damping, const Vec3& before, const Vec3& after, Real dt) {
+    return -0.5 * dt * damping.dot(before + after);
 }
 
 // q ← exp(ω dt) q: a prescribed rotation at constant world angular velocity.
@@ -47,6 +58,8 @@ bool Simulation::integrateBodies() {
     const Real maxTravel = m_settings.maxStepTravel;
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
+    if (m_trackDampingWork) m_bodyDampingWork.assign(std::size_t(n), 0);
+    Real* const dampingWork = m_trackDampingWork ? m_bodyDampingWork.data() : nullptr;
     // Each body is screened for the state check as soon as it is integrated, while its values
     // are at hand (a pass of its own over the bodies measured 5-7% of a step of 27,000
     // spheres, this about 3%: docs/reliability.md). Only ever set.
@@ -72,16 +85,27 @@ bool Simulation::integrateBodies() {
             // (docs/engine.md).
             const Real invMass = b.inverseMass[i];
             Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * dampedGravity;
-            dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
+            const Vec3 dampingForce =
+                dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
+            const Vec3 velocityBefore = b.velocity[i], angularVelocityBefore = b.angularVelocity[i];
             b.velocity[i] += (force * invMass + freeGravity) * dt;
             b.position[i] += b.velocity[i] * dt;
+            Vec3 dampingTorque = Vec3::Zero();
+            // Only read where tracked (dampingWork), as the loads above.
+            const auto work = [&] {
+                return dampingWorkOf(dampingForce, velocityBefore, b.velocity[i], dt) +
+                       dampingWorkOf(dampingTorque, angularVelocityBefore, b.angularVelocity[i],
+                                     dt);
+            };
 
             Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];
             if (lone) {
                 // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
                 const Real invInertia = b.inverseInertia[i][0];
-                dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
+                dampingTorque =
+                    dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
                 b.angularVelocity[i] += torque * (dt * invInertia);
+                if (dampingWork) dampingWork[i] = work();
                 // A lone sphere is its own member: placed while it is hot, and inline.
                 placeLoneSphere(m_spheres, b, i);
                 break;
@@ -91,7 +115,8 @@ bool Simulation::integrateBodies() {
             if (torque.squaredNorm() != 0) {
                 const Vec3 angularAcceleration =
                     q * Vec3((q.conjugate() * torque).cwiseProduct(inverseInertia));
-                dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
+                dampingTorque =
+                    dampComponents(torque, b.angularVelocity[i], angularAcceleration, alpha, dt);
                 // Kick the world angular momentum by the full step...
                 b.angularMomentum[i] += torque * dt;
             }
@@ -100,6 +125,7 @@ bool Simulation::integrateBodies() {
                 const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
                 b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
             }
+            if (dampingWork) dampingWork[i] = work();
             break;
         }
         }

@@ -48,6 +48,18 @@ void Simulation::setDampGravity(bool damped) {
     m_settings.dampGravity = damped;
 }
 
+void Simulation::trackDampingWork(bool on) {
+    m_trackDampingWork = on;
+    if (!on) m_bodyDampingWork.clear();
+}
+
+Real Simulation::dampingWorkOfLastStep() const {
+    Real sum = 0;
+    for (const Real work : m_bodyDampingWork)
+        sum += work;
+    return sum;
+}
+
 Real Simulation::medianSphereRadius() const {
     std::vector<Real> radii;
     radii.reserve(m_spheres.size());

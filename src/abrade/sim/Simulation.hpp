@@ -59,6 +59,15 @@ public:
     /// Sets SimulationSettings::dampGravity (sample preparation damps gravity so that the
     /// deposited sample can come to rest).
     void setDampGravity(bool damped);
+    /// Turns on or off the measurement of the energy the local damping removes each step
+    /// (dampingWorkOfLastStep); off by default, where it costs nothing. An output choice, not
+    /// state: a restored simulation has it off.
+    void trackDampingWork(bool on);
+    /// The energy the local damping took from the free bodies in the last step, J (the
+    /// damping force of every degree of freedom times the on-step velocity that sets its sign,
+    /// times Δt: always ≥ 0); 0 when not tracked. Summed in body order, so it does not depend
+    /// on the number of threads.
+    Real dampingWorkOfLastStep() const;
     /// Sets the Verlet skin, m (SimulationSettings::skin), and rebuilds the contact list with it
     /// (the time step is kept). Throws std::invalid_argument unless skin > 0 and finite.
     void setSkin(Real skin);
@@ -315,6 +324,10 @@ private:
     std::vector<Real> m_squaredTravel;
     bool m_prepared = false;
     bool m_bodiesReshaped = false; ///< by wear since the last step: the skin is checked first
+    /// Per body, the damping work of the last step (trackDampingWork; empty when off), J:
+    /// scratch, overwritten every step, and not saved (the tracking is not state).
+    std::vector<Real> m_bodyDampingWork;
+    bool m_trackDampingWork = false;
 };
 
 } // namespace abrade

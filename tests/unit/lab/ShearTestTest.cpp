@@ -1,6 +1,7 @@
 // A shear test on the small sample: stress-controlled to q/p′ = 0.5, then strain-controlled
 // to 2%: measurements at the set strain interval, the deviator reached, the membrane holding
-// the confining pressure, the sample resisting (q > 0), the inertial number of the set rate.
+// the confining pressure, the sample resisting (q > 0), the inertial number of the set rate,
+// the energy columns.
 
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/lab/IsotropicCompression.hpp"
@@ -78,6 +79,19 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     EXPECT_GE(largestRatio, 0.5);
     ASSERT_GT(strainControlled, 5);
     EXPECT_GT(meanQ / strainControlled, 0);
+
+    // The energy columns, summed over the steps from zero at the start (the sums themselves
+    // are checked against the energy of contacts in TriaxialCell.TheWallsWorkIsTheEnergyOf
+    // TheirContacts and LocalDampingDecay.TheDampingWorkIsTheEnergyLost): the platens
+    // compress the sample, so the walls' work grows in every strain-controlled row, and the
+    // damping takes a part of it (measured: 0.1%).
+    EXPECT_EQ(rows.front().boundaryWork, 0.0);
+    EXPECT_EQ(rows.front().dampingWork, 0.0);
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        if (rows[i].axialStrain > 0.005 && rows[i].axialStrain > rows[i - 1].axialStrain)
+            EXPECT_GT(rows[i].boundaryWork, rows[i - 1].boundaryWork) << rows[i].axialStrain;
+    EXPECT_GT(rows.back().dampingWork, 0);
+    EXPECT_LT(rows.back().dampingWork, rows.back().boundaryWork);
 }
 
 // The membrane gives way as fast as the particles push it out. At the paper's rate the top

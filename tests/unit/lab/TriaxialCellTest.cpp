@@ -1,6 +1,6 @@
 // The triaxial cell's walls: the enclosed volume by the divergence theorem against the exact
 // prism and against an independent line integration of the inside of a deformed membrane;
-// the end rings riding with the platens.
+// the end rings riding with the platens; the walls' work on the particles.
 
 #include "abrade/lab/TriaxialCell.hpp"
 
@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace abrade {
@@ -114,6 +115,57 @@ TEST(TriaxialCell, EndRingsRideWithThePlatens) {
                         1e-15);
     EXPECT_NEAR(sim.planes()[cell.top].point.z(), kHeight - 0.01, 1e-15);
     EXPECT_EQ(sim.planes()[cell.bottom].point.z(), 0.0);
+}
+
+// The work the walls do, summed over the steps from boundaryPower, is the elastic energy
+// they leave in their contacts: two fixed stones, one under the descending top platen and
+// one outside a facet of the membrane moving in. A Hertz contact stores U = ∫F dδ = (2/5) F δ.
+// Frictionless: the facet also moves down with its rings, and a tangential spring would
+// store (and sliding dissipate) work of its own (with friction 0.5: 7.7% more work).
+// Measured 1.3e-3 high: the sum takes each step's force over the step's travel, and over the
+// 1000 steps of loading that is ~1.25/1000 ahead of ∫F dδ.
+TEST(TriaxialCell, TheWallsWorkIsTheEnergyOfTheirContacts) {
+    SimulationSettings settings;
+    settings.fixedTimeStep = 1e-7;
+    Simulation sim(settings);
+    const MaterialId m = sim.addMaterial(Material{"smooth ballast", 28e9, 0.25, 0, 2650, false});
+    const int around = 24, rows = 10;
+    const TriaxialCell cell = addTriaxialCell(sim, 0.05, 0.1, around, rows, m, m);
+    const Real r = 0.01, gap = 1e-7;
+    const BodyId underPlaten = sim.addSphere(Vec3(0, 0, 0.1 - r - gap), r, m);
+    // Facing the middle of the lower triangle of a quad of ring 4, whose facet lies at the
+    // cell's radius.
+    const Real azimuth = 2 * std::numbers::pi * 3.5 / around, height = 0.1 * 4.2 / rows;
+    const Real centre = 0.05 - r - gap;
+    const BodyId byMembrane =
+        sim.addSphere(Vec3(centre * std::cos(azimuth), centre * std::sin(azimuth), height), r, m);
+    for (const BodyId b : {underPlaten, byMembrane})
+        sim.setMotion(b, Motion::Fixed);
+    const Real speed = 0.01; // m/s: 1e-9 m a step
+    std::vector<Vec3> inward;
+    for (const Vec3& x : sim.meshVertices(cell.membrane))
+        inward.push_back(-speed * Vec3(x.x(), x.y(), 0).normalized());
+    setCellMotion(sim, cell, -speed, inward);
+
+    Real work = 0;
+    for (int step = 0; step < 1100; ++step) {
+        sim.step();
+        work += boundaryPower(sim, cell) * sim.currentTimeStep();
+    }
+    ASSERT_EQ(sim.wallContacts().size(), 1u);
+    const ContactOutput platen = sim.wallContacts().output[0];
+    ASSERT_EQ(sim.meshContacts().groupCount(), 1);
+    ASSERT_EQ(sim.meshContacts().contacts(0).size(), 1u);
+    const ContactOutput membrane = sim.meshContacts().contacts(0)[0].output;
+    // About a micrometre each (1000 steps of 1 nm, the membrane's facet moving in at the
+    // speed times cos(π/24)).
+    EXPECT_GT(platen.overlap, 0.9e-6);
+    EXPECT_GT(membrane.overlap, 0.9e-6);
+    const Real stored =
+        0.4 * (platen.normalForce * platen.overlap + membrane.normalForce * membrane.overlap);
+    std::printf("walls' work %.6g J, contacts' energy %.6g J (%.2g)\n", work, stored,
+                work / stored - 1);
+    EXPECT_NEAR(work / stored, 1.0, 2e-3);
 }
 
 } // namespace triaxial_cell_test
