@@ -476,9 +476,21 @@ def pair_text(check, main):
             + f": {main.name} at {main.rate_text()} and {check.name} at {check.rate_text()}")
 
 
+def damping_share(test, start, end):
+    """The share of the walls' work that the local damping took between εa = start and end
+    (the energy columns damping_work and boundary_work, J since the test began); None for a
+    series.csv without them."""
+    if not {"damping_work", "boundary_work"} <= set(test.columns):
+        return None
+    damping = np.interp([start, end], test.axial, test.column("damping_work"))
+    walls = np.interp([start, end], test.axial, test.column("boundary_work"))
+    return float((damping[1] - damping[0]) / (walls[1] - walls[0]))
+
+
 def check_rate(f, check, main):
-    """Compares one rate check with its main test, adding the numbers and reasons to `f`;
-    returns whether the pair is quasi-static, or None when it cannot be compared."""
+    """Compares one rate check with the next faster test `main` (the series' main test or a
+    check at the rate above), adding the numbers and reasons to `f`; returns whether the pair
+    is quasi-static, or None when it cannot be compared."""
     pair = pair_text(check, main)
     late, relative = rate_difference(check, main)
     if not relative.size:
@@ -492,11 +504,19 @@ def check_rate(f, check, main):
     f.numbers.append(f"{pair}, over εa {pct(late[0])}–{pct(late[-1])}: largest q/p difference "
                      f"{difference:.1%} of {main.name}'s (at εa = {pct(late[worst])}), "
                      f"{times:.1f} times the noise ({scatter:.1%} rms scatter of the raw q/p "
-                     f"about its moving average)")
+                     f"about its moving average); "
+                     + ("within" if difference <= SAME_TOLERANCE else "beyond")
+                     + f" ±{SAME_TOLERANCE:.0%}")
     f.numbers += replicate_lines([main, check])
     inertial = [(largest_inertial(t), t) for t in (main, check)]
     f.numbers.append(f"{pair}: largest inertial number "
                      + " and ".join(f"{value:.2g} ({t.name})" for value, t in inertial))
+    shares = [(damping_share(t, late[0], late[-1]), t) for t in (main, check)]
+    if any(share is not None for share, _ in shares):
+        f.numbers.append(f"{pair}: the local damping took "
+                         + " and ".join(f"{share:.1%} ({t.name})" for share, t in shares
+                                        if share is not None)
+                         + f" of the walls' work over εa {pct(late[0])}–{pct(late[-1])}")
     if difference > SAME_TOLERANCE:
         what = f"{check.series}/{check.name}'s largest q/p difference"
         add_reasons(f, [noise_reason([main, check], difference, what, dependence="the rate"),
@@ -507,16 +527,17 @@ def check_rate(f, check, main):
 
 def quasi_static(run):
     """The simulation's check (not the paper's): each test repeated at a lower rate gives the
-    q/p of its main test, and no test of a pair is fast. Any failing pair decides the verdict,
+    q/p of the next faster test, and no test of a pair is fast. Any failing pair decides the verdict,
     then any pair too short to compare."""
     f = Finding("", f"The shear is quasi-static: a lower shear rate changes q/p by less than "
                     f"±{SAME_TOLERANCE:.0%}, and the inertial number stays at or below "
                     f"{QUASI_STATIC_INERTIAL:g} (physics.md §7)",
                 f"for each rate check (a test sheared from the same isotropic stage as its "
-                f"series' main test, at a lower rate), over the εa range both tests cover from "
+                f"series' main test, at a lower rate) against the next faster test (the main "
+                f"test, or the check at the rate above), over the εa range both tests cover from "
                 f"εa = {pct(COMPARE_FROM)} on, the rate check's q/p (±4-point moving average) "
-                f"lies within ±{SAME_TOLERANCE:.0%} of the main test's at every εa (pointwise, "
-                f"relative to the main test's q/p there), and the inertial number of neither "
+                f"lies within ±{SAME_TOLERANCE:.0%} of the faster test's at every εa (pointwise, "
+                f"relative to the faster test's q/p there), and the inertial number of neither "
                 f"test exceeds {QUASI_STATIC_INERTIAL:g}; the noise the difference is compared "
                 f"with (reported, not judged) is the larger rms scatter of the two raw q/p "
                 f"about their moving averages (εa ≥ {pct(COMPARE_FROM)})")

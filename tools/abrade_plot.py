@@ -82,15 +82,31 @@ def draw_test(top, bottom, test, label, **style):
     return line.get_color()
 
 
+# The line styles of a main test's rate checks, slowest last, and how the captions name them.
+CHECK_DASHES = ("--", ":", "-.")
+RATE_CHECK_LINES = ("dashed", "dotted", "dash-dotted")
+
+
+def rate_checks_caption(series):
+    """The caption's words for the rate checks of a series figure ("" without any)."""
+    chain = max(len(series.checks_of(t)) for t in series.tests)
+    if chain == 0:
+        return ""
+    if chain == 1:
+        return "; dashed: the same shear at a lower rate"
+    return f"; {', '.join(RATE_CHECK_LINES[:chain])}: the same shear at lower rates"
+
+
 def series_figure(series, folder):
-    """Figs. 6, 7, 9: q/p (top) and εv (bottom) against εa, one line per σ3; a rate check
-    dashed in its main test's colour, both labelled with their rates to tell them apart."""
+    """Figs. 6, 7, 9: q/p (top) and εv (bottom) against εa, one line per σ3; the rate checks
+    dashed (then dotted, at the next lower rate) in their main test's colour, all labelled
+    with their rates to tell them apart."""
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.0, 6.4), sharex=True)
     for test in series.tests:
         checks = series.checks_of(test)
         colour = draw_test(top, bottom, test, test.rate_label() if checks else test.label())
-        for check in checks:
-            draw_test(top, bottom, check, check.rate_label(), ls="--", color=colour)
+        for check, dashes in zip(checks, CHECK_DASHES):
+            draw_test(top, bottom, check, check.rate_label(), ls=dashes, color=colour)
     top.set_ylabel(LABEL_RATIO)
     bottom.set_ylabel(LABEL_VOLUME)
     bottom.set_xlabel(LABEL_AXIAL)
@@ -167,7 +183,7 @@ def draw_figures(run, folder):
     figures = [(series_figure(s, folder),
                 f"k = {k_text(s.wear_coefficient)} ({paper_figure(s.wear_coefficient)}): "
                 f"stress ratio and volumetric strain (contraction positive)"
-                + ("; dashed: the same shear at a lower rate" if s.rate_checks else "")
+                + rate_checks_caption(s)
                + ("; faint: the repeated runs of a mean" if any(
                    t.runs for t in s.tests + [c for c, _ in s.rate_checks]) else ""))
                for s in run.series if s.tests]

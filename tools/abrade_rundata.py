@@ -18,7 +18,8 @@ REQUIRED_COLUMNS = ("axial_strain", "volumetric_strain", "stress_ratio", "sin_ph
                     "coordination", "inertial_number", "mass_lost_pct")
 
 # Columns read when present: an older series.csv may lack them.
-OPTIONAL_COLUMNS = ("membrane_stress", "sphere_pairs_per_contact")
+OPTIONAL_COLUMNS = ("membrane_stress", "sphere_pairs_per_contact", "damping_work",
+                    "boundary_work")
 
 # The paper's moving average: ± 4 neighbouring data points (a centred window of 9).
 HALF_WINDOW = 4
@@ -89,11 +90,16 @@ class Series:
     name: str
     wear_coefficient: float
     tests: list
-    rate_checks: list = field(default_factory=list)  # (slower test, its main test)
+    rate_checks: list = field(default_factory=list)  # (slower test, the next faster one)
 
     def checks_of(self, main):
-        """The rate checks of one main test (by identity: tests hold arrays)."""
-        return [check for check, of in self.rate_checks if of is main]
+        """The rate checks of one main test, each slower than the one before (by identity:
+        tests hold arrays): the check of the main test, the check of that check, ..."""
+        found = [main]
+        for check, faster in self.rate_checks:
+            if any(faster is t for t in found):
+                found.append(check)
+        return found[1:]
 
 
 @dataclass
@@ -274,20 +280,20 @@ def merge_replicates(group):
 
 
 def split_rate_checks(tests):
-    """(main tests, [(rate check, main test)]): replicates of one shear become their mean;
-    then of the tests with a rate that start from one stage, the fastest (the first of equals)
-    is the main test and each slower one a check of it, so the figures and findings keep one
-    curve per σ3. Tests without a rate (an older run.json) are all main tests."""
+    """(main tests, [(rate check, the next faster test)]): replicates of one shear become
+    their mean; then of the tests with a rate that start from one stage, the fastest (the
+    first of equals) is the main test, so the figures and findings keep one curve per σ3, and
+    each slower one a check of the next faster one (the quasi-static check halves the rate,
+    and halves it again). Tests without a rate (an older run.json) are all main tests."""
     groups = {}
     for test in tests:
         if test.axial_strain_rate is not None:
             groups.setdefault(_stage_key(test), []).append(test)
     mains, checks = [], []
     for group in groups.values():
-        group = merge_replicates(group)
-        main = max(group, key=lambda t: t.axial_strain_rate)
-        mains.append(main)
-        checks += [(t, main) for t in group if t.axial_strain_rate < main.axial_strain_rate]
+        group = sorted(merge_replicates(group), key=lambda t: -t.axial_strain_rate)
+        mains.append(group[0])
+        checks += list(zip(group[1:], group))
     # Main tests in the order of the given tests (by identity: tests hold arrays).
     main_of = {id(run): main for main in mains for run in (main.runs or [main])}
     ordered = {}

@@ -33,6 +33,7 @@ from abrade_rundata import load_run, moving_average  # noqa: E402
 
 HEADER = ("axial_strain,volumetric_strain,sigma1,sigma3,q,p,stress_ratio,sin_phi_mob,"
           "coordination,kinetic_energy,inertial_number,mass_lost_pct,membrane_stress,time")
+ENERGY_HEADER = ",damping_work,boundary_work"
 PRESSURES = (30e3, 60e3, 120e3)
 END = 0.10
 STEP = 0.0005
@@ -41,10 +42,13 @@ PAPER_RATES = {30e3: 0.08, 60e3: 0.1, 120e3: 0.1}
 
 
 def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, mass=0.0,
-                noise=0.0, seed=1, inertial=1e-4, coordination=5.0, end=END, membrane_drift=0.0):
+                noise=0.0, seed=1, inertial=1e-4, coordination=5.0, end=END, membrane_drift=0.0,
+                damping_share=None):
     """The rows of one synthetic series.csv up to εa = end, with uniform multiplicative noise
     ±noise (the rows a seed gives up to a shorter end are the first rows of a longer test);
-    the membrane's stress rises linearly to (1 + membrane_drift) σ3 at εa = END."""
+    the membrane's stress rises linearly to (1 + membrane_drift) σ3 at εa = END. With a
+    damping_share, the energy columns follow (ENERGY_HEADER): the walls' work 1000 J per unit
+    of εa, that share of it to the damping."""
     rng = np.random.default_rng(seed)
     axial = STEP * np.arange(int(round(end / STEP)) + 1)
     ratio = amplitude * (1 - np.exp(-axial / e0)) * (1 + rng.uniform(-noise, noise, axial.size))
@@ -55,10 +59,11 @@ def series_rows(pressure, amplitude=1.5, e0=0.01, em=0.035, contraction=0.01, ma
     sin_phi = q / (q + 2 * pressure)
     lost = mass * axial / END
     membrane = pressure * (1 + membrane_drift * axial / END)
+    energy = [] if damping_share is None else [(damping_share * 1e3 * a, 1e3 * a) for a in axial]
     return [(a, v, pressure + qq, pressure, qq, pp, r, s, coordination, 1e-3, inertial, m,
-             c, 0.1 * a)
-            for a, v, qq, pp, r, s, m, c in zip(axial, volume, q, p, ratio, sin_phi, lost,
-                                                membrane)]
+             c, 0.1 * a) + (energy[i] if energy else ())
+            for i, (a, v, qq, pp, r, s, m, c) in enumerate(zip(axial, volume, q, p, ratio,
+                                                               sin_phi, lost, membrane))]
 
 
 def write_run(folder, series):
@@ -76,7 +81,8 @@ def write_run(folder, series):
             if rows is not None:
                 path = folder / relative
                 path.parent.mkdir(parents=True, exist_ok=True)
-                path.write_text(HEADER + "\n" + "".join(
+                header = HEADER + (ENERGY_HEADER if len(rows[0]) > HEADER.count(",") + 1 else "")
+                path.write_text(header + "\n" + "".join(
                     ",".join(f"{x:.10g}" for x in row) + "\n" for row in rows))
         manifest["series"].append(entry)
     (folder / "run.json").write_text(json.dumps(manifest, indent=1))
@@ -110,21 +116,29 @@ def paper_like(k0_amplitudes=(1.5, 1.5, 1.5)):
 
 
 def rate_check_run(folder, amplitude=1.515, end=END, inertial=8e-4,
-                   keys=("from", "axial_strain_rate")):
+                   keys=("from", "axial_strain_rate"), quarter=None, damping=(None, None)):
     """A k = 0 series at 30 and 60 kPa at 0.1 /s, and 60 kPa again from the same stage at
     0.05 /s up to εa = end, its q/p amplitude/1.5 times the main test's at every row (the same
-    seed: the same noise). keys: which of the new run.json keys are written."""
+    seed: the same noise); with `quarter`, at 0.025 /s too, with that amplitude. keys: which
+    of the new run.json keys are written. damping: the damping shares of p60 and
+    p60-half-rate (None: no energy columns)."""
     def given(stage, rate):
         return {key: value for key, value in (("from", stage), ("axial_strain_rate", rate))
                 if key in keys}
-    write_run(folder, {"k0": (0.0, {
+    tests = {
         "p30": (30e3, series_rows(30e3, noise=0.01, seed=1, inertial=inertial),
                 given("iso30", 0.1)),
-        "p60": (60e3, series_rows(60e3, noise=0.01, seed=2, inertial=inertial),
-                given("iso60", 0.1)),
+        "p60": (60e3, series_rows(60e3, noise=0.01, seed=2, inertial=inertial,
+                                  damping_share=damping[0]), given("iso60", 0.1)),
         "p60-half-rate": (60e3, series_rows(60e3, amplitude=amplitude, noise=0.01, seed=2,
-                                            inertial=inertial / 2, end=end),
-                          given("iso60", 0.05))})})
+                                            inertial=inertial / 2, end=end,
+                                            damping_share=damping[1]),
+                          given("iso60", 0.05))}
+    if quarter is not None:
+        tests["p60-quarter-rate"] = (60e3, series_rows(60e3, amplitude=quarter, noise=0.01,
+                                                       seed=2, inertial=inertial / 4, end=end),
+                                     given("iso60", 0.025))
+    write_run(folder, {"k0": (0.0, tests)})
 
 
 def run_tool(folder):
@@ -414,6 +428,43 @@ class RateCheck(InRunFolder):
                          [("p60-half-rate", "p60")])
         self.assertIn("k0 σ3 = 60 kPa: p60 at 0.1 /s", quasi_static_section(report_only(
             self.folder)))
+
+    def test_a_quarter_rate_checks_the_half_rate(self):
+        """Halved again: the quarter rate is compared with the half rate, not the main test.
+        p60-half-rate is 1.6/1.5 = 6.7% above p60; p60-quarter-rate 1.56/1.6 = 2.5% below it
+        (and 4% above p60, which a comparison with the main test would call within ±5%)."""
+        section = self.check_section(amplitude=1.6, quarter=1.56)
+        run = load_run(self.folder)
+        self.assertEqual([(c.name, m.name) for c, m in run.rate_checks()],
+                         [("p60-half-rate", "p60"), ("p60-quarter-rate", "p60-half-rate")])
+        [series] = run.series
+        self.assertEqual([c.name for c in series.checks_of(series.tests[1])],
+                         ["p60-half-rate", "p60-quarter-rate"])
+        self.assertEqual(verdict_of(section), "not quasi-static")
+        self.assertRegex(section, r"p60 at 0\.1 /s and p60-half-rate at 0\.05 /s, over εa "
+                                  r"2\.00 %–10\.00 %: largest q/p difference 6\.7% of p60's .*; "
+                                  r"beyond ±5%")
+        self.assertRegex(section, r"p60-half-rate at 0\.05 /s and p60-quarter-rate at "
+                                  r"0\.025 /s, over εa 2\.00 %–10\.00 %: largest q/p difference "
+                                  r"2\.5% of p60-half-rate's .*; within ±5%")
+        self.assertIn("| p60-quarter-rate (rate check) | 60 |", report_only(self.folder))
+        # Drawn dashed, then dotted, in the main test's colour.
+        lines = drawn_lines(series, self.folder)
+        main = lines["σ3 = 60 kPa, ε̇ = 0.1 /s"][0]
+        for label, style in (("σ3 = 60 kPa, ε̇ = 0.05 /s", "--"),
+                             ("σ3 = 60 kPa, ε̇ = 0.025 /s", ":")):
+            self.assertEqual((lines[label][0].get_linestyle(), lines[label][0].get_color()),
+                             (style, main.get_color()))
+        self.assertEqual(abrade_plot.rate_checks_caption(series),
+                         "; dashed, dotted: the same shear at lower rates")
+
+    def test_the_damping_share_of_each_rate(self):
+        section = self.check_section(damping=(0.08, 0.04))
+        self.assertIn("p60 at 0.1 /s and p60-half-rate at 0.05 /s: the local damping took "
+                      "8.0% (p60) and 4.0% (p60-half-rate) of the walls' work over εa "
+                      "2.00 %–10.00 %", section)
+        # Without the energy columns (an older series.csv) the line is left out.
+        self.assertNotIn("the local damping took", self.check_section())
 
     def test_different_stages_are_not_rate_checks(self):
         rate_check_run(self.folder)

@@ -187,24 +187,29 @@ TEST(TriaxialExperimentLoader, TheExamplesLoad) {
     EXPECT_EQ(paper.stages[0].pressure, 30e3);
     EXPECT_EQ(paper.stages[1].pressure, 60e3);
     EXPECT_EQ(paper.stages[2].pressure, 120e3);
-    ASSERT_EQ(paper.tests.size(), 20u);
+    ASSERT_EQ(paper.tests.size(), 25u);
     for (std::size_t t = 0; t < 3; ++t) {
         EXPECT_EQ(paper.tests[t].fromStage, t);
         EXPECT_EQ(paper.tests[t].finalAxialStrain, 0.10);
         EXPECT_TRUE(paper.tests[t].wearCoefficients.empty());
         EXPECT_FALSE(paper.tests[t].onRequest);
     }
-    // The rate check: the 30 kPa test at half its rates, without wear only.
-    const ShearTestConfig& slower = paper.tests[3];
-    EXPECT_EQ(slower.fromStage, 0u);
-    EXPECT_EQ(slower.axialStrainRate, paper.tests[0].axialStrainRate / 2);
-    EXPECT_EQ(slower.deviatorRate, paper.tests[0].deviatorRate / 2);
-    EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
-    EXPECT_TRUE(slower.onRequest);
+    // The rate checks: the 30 kPa test at half its rates and at half of those, without wear
+    // only.
+    for (std::size_t t = 3; t < 5; ++t) {
+        const ShearTestConfig& slower = paper.tests[t];
+        const ShearTestConfig& faster = paper.tests[t == 3 ? 0 : 3];
+        EXPECT_EQ(slower.fromStage, 0u);
+        EXPECT_EQ(slower.axialStrainRate, faster.axialStrainRate / 2);
+        EXPECT_EQ(slower.deviatorRate, faster.deviatorRate / 2);
+        EXPECT_EQ(slower.finalAxialStrain, 0.05);
+        EXPECT_EQ(slower.wearCoefficients, std::vector<Real>{0.0});
+        EXPECT_TRUE(slower.onRequest);
+    }
     // Repeats of the tests without wear, on request: NAME-rN has the rates of NAME changed by
     // +1e-6 (r2), -1e-6 (r3), +2e-6 (r4), -2e-6 (r5): a different trajectory, the same
     // physics (tools/abrade_plot.py averages them).
-    for (std::size_t r = 4; r < paper.tests.size(); ++r) {
+    for (std::size_t r = 5; r < paper.tests.size(); ++r) {
         const ShearTestConfig& repeat = paper.tests[r];
         const std::size_t dash = repeat.name.rfind("-r");
         ASSERT_NE(dash, std::string::npos) << repeat.name;
