@@ -164,10 +164,14 @@ def noise_reason(tests, deviation, what, dependence="the pressure"):
         return (f"noise of the sample: the raw q/p scatters by {scatter:.1%} (rms) about its "
                 f"moving average, and {what} of {deviation:.1%} is {times:.1f} times that; a "
                 f"larger sample, or several samples, would separate the curves from the noise")
+    # Means of repeated runs average the run-to-run differences of a fabric: what is left
+    # over many rows is weighed by the scatter between runs (replicate_reason) instead.
+    cause = ("as what is left of the differences between runs may" if all(t.runs for t in tests)
+             else "as the fabrics of a sample of few particles do")
     return (f"not row-to-row noise: {what} of {deviation:.1%} is {times:.1f} times the "
             f"{scatter:.1%} (rms) scatter of the raw q/p about its moving average, so the "
-            f"curves differ over many rows, as the fabrics of a sample of few particles do or "
-            f"as a real dependence on {dependence} would")
+            f"curves differ over many rows, {cause} or as a real dependence on {dependence} "
+            f"would")
 
 
 def largest_inertial(test):

@@ -28,6 +28,7 @@ TOOLS = Path(__file__).resolve().parent
 sys.path.insert(0, str(TOOLS))
 
 import abrade_plot  # noqa: E402
+import abrade_findings  # noqa: E402
 from abrade_findings import confinement, evaluate, quasi_static  # noqa: E402
 from abrade_rundata import load_run, moving_average  # noqa: E402
 
@@ -553,6 +554,12 @@ class Replicates(InRunFolder):
         self.assertRegex(section, r"largest q/p difference 0\.[01]% of p30's")
         self.assertIn("k0 30 kPa: the mean of 2 runs (p30-half-rate, p30-half-rate-r2); each "
                       "run's q/p deviates from their mean by 10.0% rms, 10.0% at most", section)
+        # Beyond the rows' noise, means are not said to differ by their fabrics: each averages
+        # the differences between its runs.
+        reason = abrade_findings.noise_reason([main, check], 0.5, "the difference", "the rate")
+        self.assertIn("as what is left of the differences between runs may or as a real "
+                      "dependence on the rate would", reason)
+        self.assertNotIn("fabrics", reason)
 
     def test_figure_draws_the_mean_and_its_runs_faint(self):
         self.write()
