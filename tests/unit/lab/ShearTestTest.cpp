@@ -120,7 +120,7 @@ TEST(ShearTest, TheMembraneHoldsThePressureWhenThePlatenOutrunsItsWrappingSpeed)
     EXPECT_LT(largest, 1.05 * stage.pressure);
 }
 
-TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
+TEST(ShearTest, AWornTestResumedFromItsCheckpointOnTwoThreadsGivesTheSameRowsBitForBit) {
     const std::filesystem::path folder =
         std::filesystem::path(ABRADE_TEST_OUTPUT_DIR) / "shear-resume";
     PreparedSample sample = test::preparedSmallSample("shear-resume");
@@ -154,8 +154,10 @@ TEST(ShearTest, AWornTestResumedFromItsCheckpointGivesTheSameRowsBitForBit) {
     ASSERT_TRUE(saved);
     ASSERT_GT(wear.totals().events, 0);
 
-    // Resumed: the rows before the checkpoint come with it, the rest are made again.
-    WornSample resumed = loadWornSample(file, 1, settings);
+    // Resumed, on two threads where the run through had one: the rows before the checkpoint
+    // come with it, the rest are made again, the same to the last bit (results never depend
+    // on the thread count).
+    WornSample resumed = loadWornSample(file, 2, settings);
     std::vector<double> again = resumed.test.rows;
     ASSERT_LT(again.size(), through.size());
     outputs.checkpoint = {};
