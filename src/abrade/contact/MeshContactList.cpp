@@ -9,6 +9,12 @@ void matchContactHistory(std::span<const MeshWallContact> previous,
                          std::span<const MeshContact> current, std::vector<std::int32_t>& source) {
     source.assign(current.size(), -1);
     if (previous.empty()) return;
+    // The common case, one contact before and one after, to which the rounds below reduce
+    // (callgrind: the rounds cost about 95 instructions a group, a tenth of its narrow phase).
+    if (previous.size() == 1 && current.size() == 1) {
+        if (previous[0].normal.dot(current[0].normal) >= kMeshHistoryMinCosine) source[0] = 0;
+        return;
+    }
     const std::size_t pairs = std::min(previous.size(), current.size());
     // Greedy by decreasing cosine; the counts are tiny (one or two, at most a few in a
     // concave corner), so the quadratic scans cost nothing.

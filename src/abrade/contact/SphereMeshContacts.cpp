@@ -91,14 +91,15 @@ bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, c
                                const Vec3& c) {
     const Vec3 n = triangleCross(a, b, c), offset = centre - a;
     const Real n2 = n.squaredNorm();
-    // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
-    // is at least |n| / (longest edge)², so its plane is not trusted.
-    const Real longest2 =
-        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
-    if (n2 < 1e-8 * longest2 * longest2) return false;
     const Real height = n.dot(offset);
     const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
-    return height * height > reach * reach * n2;
+    if (!(height * height > reach * reach * n2)) return false;
+    // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
+    // is at least |n| / (longest edge)², so its plane is not trusted. (Asked only of a plane
+    // that would reject the sphere: two thirds of the membrane's candidates cross theirs.)
+    const Real longest2 =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    return !(n2 < 1e-8 * longest2 * longest2);
 }
 
 void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, const Vec3& centre,
