@@ -48,6 +48,20 @@ Real hertzConstant() {
     return (4.0 / 3.0) * eStar * std::sqrt(kRadius);
 }
 
+/// Two touching spheres of kRadius stacked on the z axis around `position`, with their mass
+/// and principal inertia (the z axis the symmetry axis).
+BodyDescription stackedPair(const Vec3& position, MaterialId material) {
+    BodyDescription d;
+    d.members = {{Vec3(0, 0, -kRadius), kRadius}, {Vec3(0, 0, kRadius), kRadius}};
+    const Real m = kDensity * (4.0 / 3.0) * std::numbers::pi * std::pow(kRadius, 3);
+    d.mass = 2 * m;
+    const Real lateral = 2 * (m * kRadius * kRadius + 0.4 * m * kRadius * kRadius);
+    d.principalInertia = Vec3(lateral, lateral, 2 * 0.4 * m * kRadius * kRadius);
+    d.position = position;
+    d.material = material;
+    return d;
+}
+
 /// What a release measured: the overlaps at the turning points (the release first), and at
 /// the end the overlap, the kinetic energy and the damping work summed over the steps.
 struct DecayRun {
@@ -68,15 +82,7 @@ DecayRun releasedClump(const DecayCase& c) {
     // Two spheres stacked on the z axis: only the lower one touches, the contact force
     // passes through the centroid, so no torque and no tangential load: one degree of
     // freedom, on the clump code path.
-    BodyDescription d;
-    d.members = {{Vec3(0, 0, -kRadius), kRadius}, {Vec3(0, 0, kRadius), kRadius}};
-    const Real m = kDensity * (4.0 / 3.0) * std::numbers::pi * std::pow(kRadius, 3);
-    d.mass = 2 * m;
-    const Real lateral = 2 * (m * kRadius * kRadius + 0.4 * m * kRadius * kRadius);
-    d.principalInertia = Vec3(lateral, lateral, 2 * 0.4 * m * kRadius * kRadius);
-    d.position = Vec3(0, 0, 2 * kRadius - release);
-    d.material = rock;
-    const BodyId body = sim.addBody(d);
+    const BodyId body = sim.addBody(stackedPair(Vec3(0, 0, 2 * kRadius - release), rock));
     sim.setAppliedLoad(body, Vec3(0, 0, -kLoad));
     sim.trackDampingWork(true);
 
@@ -150,6 +156,44 @@ TEST_P(LocalDampingDecay, TheDampingWorkIsTheEnergyLost) {
     std::printf("alpha = %.1f: damping work %.6g J, energy lost %.6g J (%.2g)\n", GetParam().alpha,
                 run.dampingWork, lost, run.dampingWork / lost - 1);
     EXPECT_NEAR(run.dampingWork / lost, 1.0, 1e-5);
+}
+
+// Under a constant load F from rest, with no contact, the damping takes α|F| all the way
+// (the velocity never changes sign): the body accelerates at (1−α)F/m, and over t the damping
+// takes α F · ½ (1−α)(F/m) t², which the leapfrog's mean velocities sum to exactly. The same
+// for a torque T about a principal axis with I for m. This covers the paths the oscillator
+// does not: a lone sphere (translation and rotation) and a clump's rotation.
+TEST(LocalDampingWork, UnderAConstantLoadTheDampingTakesAlphaOfItsWork) {
+    constexpr Real alpha = 0.7, dt = 1e-6, force = 2.0, torque = 3e-3;
+    constexpr int steps = 1000;
+    SimulationSettings settings;
+    settings.damping = alpha;
+    settings.fixedTimeStep = dt;
+    Simulation sim(settings);
+    const MaterialId rock =
+        sim.addMaterial(Material{"rock", kShear, kPoisson, 0.5, kDensity, false});
+    // Far apart: no contact. The clump's torque is about its principal z axis.
+    const BodyId sphere = sim.addSphere(Vec3::Zero(), kRadius, rock);
+    const BodyId clump = sim.addBody(stackedPair(Vec3(1, 0, 0), rock));
+    sim.setAppliedLoad(sphere, Vec3(force, 0, 0), Vec3(0, torque, 0));
+    sim.setAppliedLoad(clump, Vec3::Zero(), Vec3(0, 0, torque));
+    sim.trackDampingWork(true);
+    Real work = 0;
+    for (int i = 0; i < steps; ++i) {
+        sim.step();
+        work += sim.dampingWorkOfLastStep();
+    }
+    ASSERT_EQ(sim.sphereContacts().size(), 0u);
+    const Real t = steps * dt;
+    const auto taken = [&](Real load, Real inertia) {
+        return alpha * load * 0.5 * (1 - alpha) * load / inertia * t * t;
+    };
+    const Real sphereInertia = 0.4 * sim.bodies().mass[sphere] * kRadius * kRadius;
+    const Real want = taken(force, sim.bodies().mass[sphere]) + taken(torque, sphereInertia) +
+                      taken(torque, sim.bodies().principalInertia[clump].z());
+    std::printf("constant loads: damping work %.9g J against %.9g J (%.2g)\n", work, want,
+                work / want - 1);
+    EXPECT_NEAR(work / want, 1.0, 1e-9);
 }
 
 // Released just touching (δ = 0). The control α = 0 keeps its energy (ratio 1), so it

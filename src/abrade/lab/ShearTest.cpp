@@ -148,10 +148,11 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     const std::int64_t firstStep = sim.stepCount(), firstBuild = sim.buildCount(),
                        firstPartialBuild = sim.partialBuildCount();
     const Real firstStrain = gauge.axialStrain(sim);
-    // The energy columns: the work of the steps since the last row, added to that row's sums.
-    // Zero at every checkpoint (taken just after a row), so a resumed test loses none of it.
+    // The energy columns' running sums, from the last row's (a resumed test: checkpoints are
+    // taken just after a row, so that row holds the sums of every step before).
     sim.trackDampingWork(true);
-    Real dampingSinceRow = 0, boundarySinceRow = 0;
+    Real dampingWork = lastRowValue(state, "damping_work");
+    Real boundaryWork = lastRowValue(state, "boundary_work");
     // Measures when ε_a has passed the next output point; the strain rate of the inertial
     // number is the one measured since the last row.
     auto maybeMeasure = [&](bool force, const char* part) -> bool {
@@ -165,9 +166,8 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
         const Real dt = sim.time() - state.lastTime;
         const Real rate = dt > 0 ? (strain - state.lastStrain) / dt : test.axialStrainRate;
         ShearMeasurement m = gauge.measure(sim, membrane, rate);
-        m.dampingWork = lastRowValue(state, "damping_work") + dampingSinceRow;
-        m.boundaryWork = lastRowValue(state, "boundary_work") + boundarySinceRow;
-        dampingSinceRow = boundarySinceRow = 0;
+        m.dampingWork = dampingWork;
+        m.boundaryWork = boundaryWork;
         const std::vector<double> row = shearRow(m);
         state.rows.insert(state.rows.end(), row.begin(), row.end());
         outputs.measure(m);
@@ -196,8 +196,8 @@ void runShearTest(Simulation& sim, const TriaxialCell& cell, const ShearTestConf
     };
     auto stepAndWear = [&] {
         sim.step();
-        dampingSinceRow += sim.dampingWorkOfLastStep();
-        boundarySinceRow += boundaryPower(sim, cell) * sim.currentTimeStep();
+        dampingWork += sim.dampingWorkOfLastStep();
+        boundaryWork += boundaryPower(sim, cell) * sim.currentTimeStep();
         wear.afterStep(sim);
     };
     // At the first row after every checkpointInterval steps, at the end of a loop turn (where

@@ -38,9 +38,10 @@ std::pair<Real, Real> platenStresses(const Simulation& sim, const TriaxialCell& 
 
 /// The power the walls of the cell put into the particles in the last step, W: the platens'
 /// and membrane vertices' velocities against the forces the particles exert on them
-/// (−Σ F·v; positive when the cell compresses the sample). A membrane vertex's force is its
-/// share of the contact forces on its facets, which moves with it to first order in the
-/// contact point's barycentric weights.
+/// (−Σ F·v; positive when the cell compresses the sample). Exact for the membrane: a contact
+/// point moves at the barycentric mean of its facet's vertex velocities, and its force is
+/// shared among the vertices by the same weights, so Σ over contacts of F·v equals Σ over
+/// vertices of their force share times their velocity.
 Real boundaryPower(const Simulation& sim, const TriaxialCell& cell);
 
 /// The axial velocity of membrane vertex v when the top platen moves at topSpeed (bottom

@@ -60,13 +60,13 @@ public:
     /// deposited sample can come to rest).
     void setDampGravity(bool damped);
     /// Turns on or off the measurement of the energy the local damping removes each step
-    /// (dampingWorkOfLastStep); off by default, where it costs nothing. An output choice, not
-    /// state: a restored simulation has it off.
+    /// (dampingWorkOfLastStep); off by default, where it costs a test per body. An output
+    /// choice, not state: a restored simulation has it off.
     void trackDampingWork(bool on);
-    /// The energy the local damping took from the free bodies in the last step, J (the
-    /// damping force of every degree of freedom times the on-step velocity that sets its sign,
-    /// times Δt: always ≥ 0); 0 when not tracked. Summed in body order, so it does not depend
-    /// on the number of threads.
+    /// The energy the local damping took from the free bodies in the last step, J: each
+    /// degree of freedom's damping load against the mean of its velocities before and after
+    /// the kick, times Δt (≥ 0 but where a velocity changes sign within the step); 0 when not
+    /// tracked. Summed in body order, so it does not depend on the number of threads.
     Real dampingWorkOfLastStep() const;
     /// Sets the Verlet skin, m (SimulationSettings::skin), and rebuilds the contact list with it
     /// (the time step is kept). Throws std::invalid_argument unless skin > 0 and finite.
