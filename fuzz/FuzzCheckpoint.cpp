@@ -38,7 +38,8 @@ std::string withValidChecksum(const std::uint8_t* data, std::size_t size) {
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    // The reader takes a file: one per fuzzing process, rewritten for every input.
+    // The reader takes a file: one per fuzzing process, written for every input and removed
+    // after it (the fuzzer stops by exit(), so a file left at the end would stay in /tmp).
     static const std::filesystem::path path = std::filesystem::temp_directory_path() /
                                               ("abrade-fuzz-" + std::to_string(getpid()) +
                                                ".ckpt");
@@ -55,5 +56,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const abrade::InputError&) {
         // Refused with a message: the expected outcome for bad input.
     }
+    std::filesystem::remove(path);
     return 0;
 }
