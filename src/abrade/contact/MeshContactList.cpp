@@ -123,13 +123,6 @@ void MeshContactList::closeGroup(std::int32_t g, const Accumulator& load) {
     m_loads[std::size_t(g)] = load;
 }
 
-std::span<const MeshWallContact> MeshContactList::contacts(std::int32_t g) const {
-    const std::vector<MeshWallContact>& storage =
-        m_chunks[std::size_t(g / kGroupsPerChunk)].current;
-    const std::int32_t begin = beginOffset(m_end, g);
-    return {storage.data() + begin, std::size_t(m_end[std::size_t(g)] - begin)};
-}
-
 std::size_t MeshContactList::contactCount() const {
     std::size_t n = 0;
     for (const Chunk& chunk : m_chunks)

@@ -136,8 +136,14 @@ public:
         return m_chunks[std::size_t(c)].source;
     }
 
-    /// This step's contacts of group g, in the order sphereMeshContacts gave them.
-    std::span<const MeshWallContact> contacts(std::int32_t g) const;
+    /// This step's contacts of group g, in the order sphereMeshContacts gave them. Inline:
+    /// the force reduction and the membrane servo ask it of every group at every step.
+    std::span<const MeshWallContact> contacts(std::int32_t g) const {
+        const std::vector<MeshWallContact>& storage =
+            m_chunks[std::size_t(g / kGroupsPerChunk)].current;
+        const std::int32_t begin = beginOffset(m_end, g);
+        return {storage.data() + begin, std::size_t(m_end[std::size_t(g)] - begin)};
+    }
     /// This step's load of group g on its sphere.
     const Accumulator& load(std::int32_t g) const { return m_loads[std::size_t(g)]; }
     /// Number of contacts of this step, all touching.
