@@ -1,5 +1,7 @@
 #include "abrade/lab/CellServo.hpp"
 
+#include "abrade/sim/ParallelFor.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -36,31 +38,50 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     m_normals.resize(x.size());
     for (std::size_t v = 0; v < x.size(); ++v)
         m_normals[v] = m_areaVectors[v].normalized();
-    // One pass over the membrane's contacts gives each vertex its stiffness k_v = Σ w² k_n and
-    // the normal speed u_v of the particle surface at its contacts, weighted alike.
-    m_stiffness.assign(x.size(), 0);
-    m_followSpeed.assign(x.size(), 0);
+    // Each vertex's stiffness k_v = Σ w² k_n and the normal speed u_v of the particle surface
+    // at its contacts, weighted alike, in two passes: each contact's shares on the step's
+    // threads (the costly part: the contacts' bodies are in their caches), then the sums
+    // over the contacts in group order, so they do not depend on the number of threads.
+    const MeshContactList& contacts = sim.meshContacts();
+    const std::int32_t groups = contacts.groupCount();
+    m_firstShare.resize(std::size_t(groups) + 1);
+    m_firstShare[0] = 0;
+    for (std::int32_t g = 0; g < groups; ++g) {
+        const bool membrane = contacts.mesh(g) == m_cell.membrane;
+        m_firstShare[std::size_t(g) + 1] =
+            m_firstShare[std::size_t(g)] + (membrane ? contacts.contacts(g).size() : 0);
+    }
+    m_shares.resize(m_firstShare.back());
     const BodyStore& bodies = sim.bodies();
     const std::span<const BodyId> bodyOf = sim.sphereBodies();
-    const MeshContactList& contacts = sim.meshContacts();
-    for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
-        if (contacts.mesh(g) != m_cell.membrane) continue;
-        const BodyId b = bodyOf[std::size_t(contacts.sphere(g))];
-        for (const MeshWallContact& c : contacts.contacts(g)) {
+    parallelFor(sim.settings().threads, groups, [&](std::int64_t g) {
+        if (contacts.mesh(std::int32_t(g)) != m_cell.membrane) return;
+        const BodyId b = bodyOf[std::size_t(contacts.sphere(std::int32_t(g)))];
+        ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
+        for (const MeshWallContact& c : contacts.contacts(std::int32_t(g))) {
             const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
             const Real k = normalStiffness(c.output);
             const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
                                c.barycentric[2] * x[t[2]];
             const Vec3 surface =
                 bodies.velocity[b] + bodies.angularVelocity[b].cross(point - bodies.position[b]);
-            for (int corner = 0; corner < 3; ++corner) {
-                const std::size_t v = std::size_t(t[corner]);
+            for (std::size_t corner = 0; corner < 3; ++corner) {
                 const Real weighted = c.barycentric[corner] * c.barycentric[corner] * k;
-                m_stiffness[v] += weighted;
-                m_followSpeed[v] += weighted * surface.dot(m_normals[v]);
+                share->vertex[corner] = t[corner];
+                share->stiffness[corner] = weighted;
+                share->speed[corner] = weighted * surface.dot(m_normals[std::size_t(t[corner])]);
             }
+            ++share;
         }
-    }
+    });
+    m_stiffness.assign(x.size(), 0);
+    m_followSpeed.assign(x.size(), 0);
+    for (const ContactShares& share : m_shares)
+        for (std::size_t corner = 0; corner < 3; ++corner) {
+            const std::size_t v = std::size_t(share.vertex[corner]);
+            m_stiffness[v] += share.stiffness[corner];
+            m_followSpeed[v] += share.speed[corner];
+        }
     for (std::size_t v = 0; v < x.size(); ++v)
         if (m_stiffness[v] > 0) m_followSpeed[v] /= m_stiffness[v];
 }

@@ -5,6 +5,7 @@
 
 #include "abrade/lab/TriaxialCell.hpp"
 
+#include <array>
 #include <utility>
 #include <vector>
 
@@ -90,6 +91,14 @@ private:
     ServoSettings m_settings;
     std::vector<Vec3> m_areaVectors; ///< Σ of a third of the adjacent facets' outward area vectors
     std::vector<Vec3> m_normals;     ///< the area vectors, normalised
+    /// What one membrane contact gives its triangle's corners: w² k_n and w² k_n times the
+    /// particle surface's speed along the corner's normal.
+    struct ContactShares {
+        std::array<std::int32_t, 3> vertex;
+        std::array<Real, 3> stiffness, speed;
+    };
+    std::vector<std::size_t> m_firstShare; ///< per group: its contacts' first index in m_shares
+    std::vector<ContactShares> m_shares;   ///< the membrane's contacts in group order
     std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
     std::vector<Real> m_followSpeed; ///< u_v, m/s along the vertex normal
     std::vector<Vec3> m_velocities;
