@@ -40,8 +40,8 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
         m_normals[v] = m_areaVectors[v].normalized();
     // Each vertex's stiffness k_v = Σ w² k_n and the normal speed u_v of the particle surface
     // at its contacts, weighted alike, in two passes: each contact's shares on the step's
-    // threads (the costly part: the contacts' bodies are in their caches), then the sums
-    // over the contacts in group order, so they do not depend on the number of threads.
+    // threads (the costly part, whose reads of the contacts and their bodies miss the
+    // cache), then the sums in group order, so they do not depend on the number of threads.
     const MeshContactList& contacts = sim.meshContacts();
     const std::int32_t groups = contacts.groupCount();
     m_firstShare.resize(std::size_t(groups) + 1);

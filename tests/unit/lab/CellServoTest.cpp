@@ -3,13 +3,17 @@
 // the wrapping speed in an isotropic stage (wrappingSettings); the vertices without contacts
 // wrap in at the wrapping speed in both. Its follow speed: a sphere moving at v and spinning at
 // ω adds (v + ω × r) · n, the normal speed of its surface at the contact, to the speed of each
-// vertex of the touched facet, and nothing to the others.
+// vertex of the touched facet, and nothing to the others. With many contacts, the velocities
+// are the same to the last bit on one and on two threads (a summation order that changed
+// with the threads fails it at 24 vertices: tried).
 
 #include "abrade/lab/CellServo.hpp"
+#include "abrade/sim/ParallelFor.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace abrade {
@@ -113,6 +117,56 @@ TEST(MembraneServo, AVertexFollowsTheNormalSpeedOfTheParticleSurfaceItTouches) {
             EXPECT_GT(std::abs(surface.dot(n)), 0.5 * velocity.norm()) << v;
         }
     }
+}
+
+// A membrane with a sphere pressed into every facet of its middle half, each moving and
+// spinning differently, after one step: more contact groups than kSerialBelow, so the
+// servo's pass over the contacts is split between the threads when there are two.
+Simulation pressedMembrane(int threads, TriaxialCell& cell) {
+    SimulationSettings settings;
+    settings.fixedTimeStep = 1e-7;
+    settings.threads = threads;
+    Simulation sim(settings);
+    const MaterialId m = sim.addMaterial(Material{"ballast", 28e9, 0.25, 0.5, 2650, false});
+    cell = addTriaxialCell(sim, kRadius, kHeight, kAround, kRows, m, m);
+    const auto x = sim.meshVertices(cell.membrane);
+    const auto triangles = sim.meshes()[std::size_t(cell.membrane)].mesh.triangles;
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        const auto& t = triangles[i];
+        const Vec3 centre = (x[t[0]] + x[t[1]] + x[t[2]]) / 3;
+        if (std::abs(centre.z() - kHeight / 2) > kHeight / 4) continue;
+        const Vec3 normal = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]).normalized();
+        const Real overlap = 1e-7 * Real(1 + i % 5);
+        const BodyId sphere = sim.addSphere(centre - (kSphere - overlap) * normal, kSphere, m);
+        sim.setMotion(sphere, Motion::Prescribed, Vec3(0.01 * Real(i % 3), 0.02, -0.01),
+                      Vec3(0, Real(i % 4), 2));
+    }
+    sim.step();
+    return sim;
+}
+
+TEST(MembraneServo, ItsVelocitiesDoNotDependOnTheNumberOfThreads) {
+    TriaxialCell cellOne, cellTwo;
+    Simulation one = pressedMembrane(1, cellOne);
+    Simulation two = pressedMembrane(2, cellTwo);
+    ASSERT_GE(two.meshContacts().groupCount(), kSerialBelow); // the loop goes parallel
+    ASSERT_EQ(two.meshContacts().contactCount(), std::size_t(two.meshContacts().groupCount()));
+    const ServoSettings settings;
+    // Below the contacts' loads: the touched vertices move out, where the servo has no cap.
+    const Real pressure = 1;
+    MembraneServo(cellOne, settings).drive(one, pressure, 0);
+    MembraneServo(cellTwo, settings).drive(two, pressure, 0);
+    const auto& velocitiesOne = one.meshes()[std::size_t(cellOne.membrane)].vertexVelocities;
+    const auto& velocitiesTwo = two.meshes()[std::size_t(cellTwo.membrane)].vertexVelocities;
+    ASSERT_EQ(velocitiesOne.size(), velocitiesTwo.size());
+    std::size_t following = 0; // vertices whose speed is neither cap: they follow a contact
+    for (std::size_t v = 0; v < velocitiesOne.size(); ++v) {
+        EXPECT_TRUE(velocitiesOne[v] == velocitiesTwo[v]) << v;
+        const Real speed = velocitiesOne[v].norm();
+        following += std::abs(speed - settings.membraneContactSpeed) > 1e-9 &&
+                     std::abs(speed - settings.membraneWrapSpeed) > 1e-9;
+    }
+    EXPECT_GT(following, std::size_t(kAround));
 }
 
 } // namespace cell_servo_test
