@@ -176,6 +176,65 @@ coefficients = [0, 1e-7]
     EXPECT_FALSE(c.tests[1].onRequest);
 }
 
+// The experiment of docs/results/quasi-static loads, and makes the sample and the stages as
+// the paper's does (its results were sheared from a paper run's states, linked into its run
+// folder): the tests without wear at 0.04 /s at each pressure, the matrix's deviator rates
+// scaled with the strain rate, and repeats at rates changed by 1e-6.
+TEST(TriaxialExperimentLoader, TheQuasiStaticExperimentMakesThePapersStates) {
+    const std::filesystem::path source(ABRADE_SOURCE_DIR);
+    const TriaxialExperimentConfig paper =
+        loadTriaxialExperiment(source / "examples" / "paper.toml");
+    const TriaxialExperimentConfig slow =
+        loadTriaxialExperiment(source / "docs" / "results" / "quasi-static" / "experiment.toml");
+    EXPECT_EQ(slow.run.safetyFactor, paper.run.safetyFactor);
+    EXPECT_EQ(slow.run.damping, paper.run.damping);
+    EXPECT_EQ(slow.run.seed, paper.run.seed);
+    ASSERT_EQ(slow.materials.size(), paper.materials.size());
+    for (std::size_t m = 0; m < paper.materials.size(); ++m) {
+        EXPECT_EQ(slow.materials[m].friction, paper.materials[m].friction);
+        ASSERT_EQ(slow.materials[m].elastic.has_value(), paper.materials[m].elastic.has_value());
+        if (!paper.materials[m].elastic) continue;
+        EXPECT_EQ(slow.materials[m].elastic->shearModulus,
+                  paper.materials[m].elastic->shearModulus);
+        EXPECT_EQ(slow.materials[m].elastic->poissonRatio,
+                  paper.materials[m].elastic->poissonRatio);
+        EXPECT_EQ(slow.materials[m].elastic->density, paper.materials[m].elastic->density);
+    }
+    EXPECT_EQ(std::filesystem::weakly_canonical(slow.particles.templateFile),
+              std::filesystem::weakly_canonical(paper.particles.templateFile));
+    EXPECT_EQ(slow.particles.grading.name, paper.particles.grading.name);
+    EXPECT_EQ(slow.particles.count, paper.particles.count);
+    EXPECT_EQ(slow.sample.diameter, paper.sample.diameter);
+    EXPECT_EQ(slow.sample.height, paper.sample.height);
+    EXPECT_EQ(slow.sample.depositionTrials, paper.sample.depositionTrials);
+    EXPECT_EQ(slow.sample.depositionFriction, paper.sample.depositionFriction);
+    EXPECT_EQ(slow.sample.platenSpeed, paper.sample.platenSpeed);
+    EXPECT_EQ(slow.sample.restRatio, paper.sample.restRatio);
+    EXPECT_EQ(slow.sample.restSpeed, paper.sample.restSpeed);
+    EXPECT_EQ(slow.sample.maxSettleTime, paper.sample.maxSettleTime);
+    EXPECT_EQ(slow.cell.membraneWrapSpeed, paper.cell.membraneWrapSpeed);
+    EXPECT_EQ(slow.cell.membraneAround, paper.cell.membraneAround);
+    EXPECT_EQ(slow.cell.membraneRows, paper.cell.membraneRows);
+    ASSERT_EQ(slow.stages.size(), paper.stages.size());
+    for (std::size_t i = 0; i < paper.stages.size(); ++i) {
+        EXPECT_EQ(slow.stages[i].name, paper.stages[i].name);
+        EXPECT_EQ(slow.stages[i].pressure, paper.stages[i].pressure);
+    }
+    EXPECT_EQ(slow.wear.coefficients, std::vector<Real>{0.0});
+    ASSERT_EQ(slow.tests.size(), 5u);
+    for (const ShearTestConfig& test : slow.tests) {
+        const ShearTestConfig& matrix = paper.tests[test.fromStage]; // p30, p60, p120
+        const Real change = test.name.ends_with("-r2") ? 1e-6 : 0;
+        EXPECT_NEAR(test.axialStrainRate / 0.04 - 1, change, 1e-12) << test.name;
+        EXPECT_NEAR(test.deviatorRate / (matrix.deviatorRate * 0.04 / matrix.axialStrainRate) - 1,
+                    change, 1e-12)
+            << test.name;
+        EXPECT_EQ(test.stressControlledRatio, matrix.stressControlledRatio) << test.name;
+        EXPECT_EQ(test.finalAxialStrain, 0.10) << test.name;
+        EXPECT_FALSE(test.onRequest) << test.name;
+    }
+}
+
 // The shipped experiment files load, and the paper's is the matrix of issue 6: three
 // pressures, a test from each, three wear coefficients, 600 clumps of the default template,
 // and the quasi-static check of issue 4 and the repeats of the tests without wear, which run
