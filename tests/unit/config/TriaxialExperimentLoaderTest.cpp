@@ -186,40 +186,39 @@ TEST(TriaxialExperimentLoader, TheQuasiStaticExperimentMakesThePapersStates) {
         loadTriaxialExperiment(source / "examples" / "paper.toml");
     const TriaxialExperimentConfig slow =
         loadTriaxialExperiment(source / "docs" / "results" / "quasi-static" / "experiment.toml");
-    EXPECT_EQ(slow.run.safetyFactor, paper.run.safetyFactor);
-    EXPECT_EQ(slow.run.damping, paper.run.damping);
-    EXPECT_EQ(slow.run.seed, paper.run.seed);
+    // The members named, equal in the two.
+    const auto expectSame = [](const auto& a, const auto& b, auto... members) {
+        const auto same = [&](auto member) { EXPECT_EQ(a.*member, b.*member); };
+        (same(members), ...);
+    };
+    expectSame(slow.run, paper.run, &RunConfig::safetyFactor, &RunConfig::damping,
+               &RunConfig::seed);
     ASSERT_EQ(slow.materials.size(), paper.materials.size());
     for (std::size_t m = 0; m < paper.materials.size(); ++m) {
         EXPECT_EQ(slow.materials[m].friction, paper.materials[m].friction);
         ASSERT_EQ(slow.materials[m].elastic.has_value(), paper.materials[m].elastic.has_value());
         if (!paper.materials[m].elastic) continue;
-        EXPECT_EQ(slow.materials[m].elastic->shearModulus,
-                  paper.materials[m].elastic->shearModulus);
-        EXPECT_EQ(slow.materials[m].elastic->poissonRatio,
-                  paper.materials[m].elastic->poissonRatio);
-        EXPECT_EQ(slow.materials[m].elastic->density, paper.materials[m].elastic->density);
+        expectSame(*slow.materials[m].elastic, *paper.materials[m].elastic,
+                   &ElasticProperties::shearModulus, &ElasticProperties::poissonRatio,
+                   &ElasticProperties::density);
     }
     EXPECT_EQ(std::filesystem::weakly_canonical(slow.particles.templateFile),
               std::filesystem::weakly_canonical(paper.particles.templateFile));
     EXPECT_EQ(slow.particles.grading.name, paper.particles.grading.name);
     EXPECT_EQ(slow.particles.count, paper.particles.count);
-    EXPECT_EQ(slow.sample.diameter, paper.sample.diameter);
-    EXPECT_EQ(slow.sample.height, paper.sample.height);
-    EXPECT_EQ(slow.sample.depositionTrials, paper.sample.depositionTrials);
-    EXPECT_EQ(slow.sample.depositionFriction, paper.sample.depositionFriction);
-    EXPECT_EQ(slow.sample.platenSpeed, paper.sample.platenSpeed);
-    EXPECT_EQ(slow.sample.restRatio, paper.sample.restRatio);
-    EXPECT_EQ(slow.sample.restSpeed, paper.sample.restSpeed);
-    EXPECT_EQ(slow.sample.maxSettleTime, paper.sample.maxSettleTime);
-    EXPECT_EQ(slow.cell.membraneWrapSpeed, paper.cell.membraneWrapSpeed);
-    EXPECT_EQ(slow.cell.membraneAround, paper.cell.membraneAround);
-    EXPECT_EQ(slow.cell.membraneRows, paper.cell.membraneRows);
+    expectSame(slow.sample, paper.sample, &SampleConfig::diameter, &SampleConfig::height,
+               &SampleConfig::depositionTrials, &SampleConfig::gravity,
+               &SampleConfig::depositionFriction, &SampleConfig::platenSpeed,
+               &SampleConfig::seatingStress, &SampleConfig::restRatio, &SampleConfig::restSpeed,
+               &SampleConfig::maxSettleTime);
+    expectSame(slow.cell, paper.cell, &CellConfig::membraneAround, &CellConfig::membraneRows,
+               &CellConfig::membraneWrapSpeed, &CellConfig::membraneContactSpeed,
+               &CellConfig::servoRelaxation, &CellConfig::platenMaxSpeed, &CellConfig::skin);
     ASSERT_EQ(slow.stages.size(), paper.stages.size());
-    for (std::size_t i = 0; i < paper.stages.size(); ++i) {
-        EXPECT_EQ(slow.stages[i].name, paper.stages[i].name);
-        EXPECT_EQ(slow.stages[i].pressure, paper.stages[i].pressure);
-    }
+    for (std::size_t i = 0; i < paper.stages.size(); ++i)
+        expectSame(slow.stages[i], paper.stages[i], &IsotropicStageConfig::name,
+                   &IsotropicStageConfig::pressure, &IsotropicStageConfig::stressTolerance,
+                   &IsotropicStageConfig::restRatio, &IsotropicStageConfig::maxTime);
     EXPECT_EQ(slow.wear.coefficients, std::vector<Real>{0.0});
     ASSERT_EQ(slow.tests.size(), 5u);
     for (const ShearTestConfig& test : slow.tests) {
