@@ -87,9 +87,11 @@ TEST(ShearTest, StressThenStrainControlledWithMeasurementsEveryInterval) {
     // damping takes a part of it (measured: 0.1%).
     EXPECT_EQ(rows.front().boundaryWork, 0.0);
     EXPECT_EQ(rows.front().dampingWork, 0.0);
-    for (std::size_t i = 1; i < rows.size(); ++i)
-        if (rows[i].axialStrain > 0.005 && rows[i].axialStrain > rows[i - 1].axialStrain)
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        if (rows[i].axialStrain > 0.005 && rows[i].axialStrain > rows[i - 1].axialStrain) {
             EXPECT_GT(rows[i].boundaryWork, rows[i - 1].boundaryWork) << rows[i].axialStrain;
+        }
+    }
     EXPECT_GT(rows.back().dampingWork, 0);
     EXPECT_LT(rows.back().dampingWork, rows.back().boundaryWork);
 }

@@ -104,9 +104,10 @@ TEST(PartialRebuild, AClumpShotThroughSwingingNeighboursAndCreepingWallsMissesNo
             const Real slack = kSkin - moved[std::size_t(spheres.body[s])] - kTolerance;
             const Real floorGap = plane.normal.dot(g.position - plane.point) - g.radius;
             if (floorGap < 0) ++floorTouches;
-            if (!hasKey(planeKeys, pairKey(s, floor)))
+            if (!hasKey(planeKeys, pairKey(s, floor))) {
                 ASSERT_GT(floorGap, slack - plane.travelSinceBuild)
                     << "sphere " << s << ", step " << step;
+            }
             if (spheres.body[s] != fast) continue; // the lattice stays 3.5 mm off the mesh
             Real meshGap = std::numeric_limits<Real>::infinity();
             for (const auto& t : mesh.mesh.triangles) {
@@ -118,9 +119,10 @@ TEST(PartialRebuild, AClumpShotThroughSwingingNeighboursAndCreepingWallsMissesNo
                 meshGap = std::min(meshGap, (p - g.position).norm() - g.radius);
             }
             if (meshGap < 0) ++meshTouches;
-            if (!hasKey(meshKeys, pairKey(s, wall)))
+            if (!hasKey(meshKeys, pairKey(s, wall))) {
                 ASSERT_GT(meshGap, slack - mesh.displacementSinceBuild)
                     << "sphere " << s << ", step " << step;
+            }
         }
     }
     // Every kind of contact happened, and the lists of the lattice and the walls were never
