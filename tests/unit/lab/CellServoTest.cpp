@@ -3,9 +3,9 @@
 // the wrapping speed in an isotropic stage (wrappingSettings); the vertices without contacts
 // wrap in at the wrapping speed in both. Its follow speed: a sphere moving at v and spinning at
 // ω adds (v + ω × r) · n, the normal speed of its surface at the contact, to the speed of each
-// vertex of the touched facet, and nothing to the others. With many contacts, the velocities
-// are the same to the last bit on one and on two threads (a summation order that changed
-// with the threads fails it at 24 vertices: tried).
+// vertex of the touched facet, and nothing to the others. With many contacts the follow
+// speeds are the contacts' weighted mean, the same to the last bit on one and on two threads
+// (a summation order that changed with the threads fails it at 24 vertices: tried).
 
 #include "abrade/lab/CellServo.hpp"
 #include "abrade/sim/ParallelFor.hpp"
@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace abrade {
@@ -145,28 +146,71 @@ Simulation pressedMembrane(int threads, TriaxialCell& cell) {
     return sim;
 }
 
-TEST(MembraneServo, ItsVelocitiesDoNotDependOnTheNumberOfThreads) {
+// With 128 contacts the servo's pass over them runs on two threads. Its velocities are the
+// same to the last bit as on one, and each touched vertex follows the particles at
+// u_v = Σ w² k_n (v + ω × r)·n / Σ w² k_n over its contacts, summed here from the contact
+// list: the velocities less those with every sphere stopped (the same contacts and forces).
+TEST(MembraneServo, ManyContactsOnTwoThreadsGiveTheFollowSpeedsOfOneThread) {
     TriaxialCell cellOne, cellTwo;
     Simulation one = pressedMembrane(1, cellOne);
     Simulation two = pressedMembrane(2, cellTwo);
-    ASSERT_GE(two.meshContacts().groupCount(), kSerialBelow); // the loop goes parallel
-    ASSERT_EQ(two.meshContacts().contactCount(), std::size_t(two.meshContacts().groupCount()));
+    const MeshContactList& contacts = two.meshContacts();
+    ASSERT_GE(contacts.groupCount(), kSerialBelow); // the loop goes parallel
+    ASSERT_EQ(contacts.contactCount(), std::size_t(contacts.groupCount()));
     const ServoSettings settings;
     // Below the contacts' loads: the touched vertices move out, where the servo has no cap.
     const Real pressure = 1;
-    MembraneServo(cellOne, settings).drive(one, pressure, 0);
-    MembraneServo(cellTwo, settings).drive(two, pressure, 0);
+    MembraneServo servoOne(cellOne, settings), servoTwo(cellTwo, settings);
+    servoOne.drive(one, pressure, 0);
+    servoTwo.drive(two, pressure, 0);
     const auto& velocitiesOne = one.meshes()[std::size_t(cellOne.membrane)].vertexVelocities;
-    const auto& velocitiesTwo = two.meshes()[std::size_t(cellTwo.membrane)].vertexVelocities;
-    ASSERT_EQ(velocitiesOne.size(), velocitiesTwo.size());
-    std::size_t following = 0; // vertices whose speed is neither cap: they follow a contact
-    for (std::size_t v = 0; v < velocitiesOne.size(); ++v) {
-        EXPECT_TRUE(velocitiesOne[v] == velocitiesTwo[v]) << v;
-        const Real speed = velocitiesOne[v].norm();
-        following += std::abs(speed - settings.membraneContactSpeed) > 1e-9 &&
-                     std::abs(speed - settings.membraneWrapSpeed) > 1e-9;
+    const auto& velocities = two.meshes()[std::size_t(cellTwo.membrane)].vertexVelocities;
+    ASSERT_EQ(velocitiesOne.size(), velocities.size());
+    for (std::size_t v = 0; v < velocities.size(); ++v)
+        EXPECT_TRUE(velocitiesOne[v] == velocities[v]) << v;
+    const std::vector<Vec3> moving(velocities.begin(), velocities.end());
+
+    // The particle surface's velocity at each contact point, weighted by w² k_n per corner.
+    const auto x = two.meshVertices(cellTwo.membrane);
+    const auto& triangles = two.meshes()[std::size_t(cellTwo.membrane)].mesh.triangles;
+    const BodyStore& bodies = two.bodies();
+    std::vector<Vec3> weightedSurface(x.size(), Vec3::Zero());
+    std::vector<Real> weight(x.size(), 0);
+    for (std::int32_t g = 0; g < contacts.groupCount(); ++g) {
+        const std::size_t b = std::size_t(two.sphereBodies()[std::size_t(contacts.sphere(g))]);
+        for (const MeshWallContact& c : contacts.contacts(g)) {
+            const auto& t = triangles[std::size_t(c.triangle)];
+            const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
+                               c.barycentric[2] * x[t[2]];
+            const Vec3 surface =
+                bodies.velocity[b] + bodies.angularVelocity[b].cross(point - bodies.position[b]);
+            const Real k = 1.5 * c.output.normalForce / c.output.overlap;
+            for (std::size_t corner = 0; corner < 3; ++corner) {
+                const Real w2k = c.barycentric[corner] * c.barycentric[corner] * k;
+                weightedSurface[std::size_t(t[corner])] += w2k * surface;
+                weight[std::size_t(t[corner])] += w2k;
+            }
+        }
     }
-    EXPECT_GT(following, std::size_t(kAround));
+    for (BodyId b = 0; b < BodyId(bodies.size()); ++b)
+        two.setMotion(b, Motion::Prescribed, Vec3::Zero(), Vec3::Zero());
+    servoTwo.drive(two, pressure, 0);
+    std::size_t touched = 0;
+    Real largest = 0, largestError = 0;
+    for (std::size_t v = kAround; v < std::size_t(kRows * kAround); ++v) {
+        if (weight[v] == 0) continue;
+        ++touched;
+        const Vec3 n = velocities[v].normalized(); // outward along the vertex normal
+        const Vec3 expected = (weightedSurface[v] / weight[v]).dot(n) * n;
+        const Real error = (moving[v] - velocities[v] - expected).norm();
+        EXPECT_NEAR(error, 0.0, 1e-12) << v;
+        largest = std::max(largest, expected.norm());
+        largestError = std::max(largestError, error);
+    }
+    std::printf("%zu touched vertices: follow speeds up to %.3g m/s, off by %.2g at most\n",
+                touched, largest, largestError);
+    EXPECT_GT(touched, std::size_t(kAround));
+    EXPECT_GT(largest, 0.01); // the spheres' speeds reach the membrane
 }
 
 } // namespace cell_servo_test
