@@ -6,17 +6,25 @@
 
 namespace abrade {
 
+namespace {
+
+/// First pair of partition p of `parts` over nPairs: floor(p · nPairs / parts).
+std::int32_t partitionStart(std::int32_t p, std::int32_t parts, std::int32_t nPairs) {
+    return std::int32_t(std::int64_t(p) * nPairs / parts);
+}
+
+} // namespace
+
 void ForcePartitions::build(std::span<const std::uint64_t> keys, std::size_t nSpheres) {
     const std::int32_t nPairs = std::int32_t(keys.size());
-    const std::int32_t size = pairsPerPartition(nPairs);
-    const std::int32_t parts = (nPairs + size - 1) / size;
+    const std::int32_t parts = partitionCount(nPairs);
     m_firstPair.resize(parts + 1);
     m_bufferStart.assign(parts + 1, 0);
     m_pairSlots.resize(keys.size());
     std::vector<std::vector<std::int32_t>> touched(parts);
     for (std::int32_t p = 0; p < parts; ++p) {
-        const std::int32_t first = p * size;
-        const std::int32_t end = std::min(nPairs, first + size);
+        const std::int32_t first = partitionStart(p, parts, nPairs);
+        const std::int32_t end = partitionStart(p + 1, parts, nPairs);
         m_firstPair[p] = first;
         std::vector<std::int32_t>& spheres = touched[p];
         for (std::int32_t k = first; k < end; ++k) {

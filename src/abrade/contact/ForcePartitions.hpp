@@ -1,7 +1,7 @@
 #pragma once
 /// Force buffers for the deterministic reduction of pair forces onto spheres.
 ///
-/// The sorted pair list is cut into partitions of consecutive pairs (pairsPerPartition),
+/// The sorted pair list is cut into partitions of consecutive pairs (partitionCount),
 /// a number that depends on the list only, never on the thread count. Each partition
 /// scatters the forces of its pairs into its own compact buffer (one slot per distinct
 /// sphere its pairs touch); threads take whole partitions. A sphere's force is then the
@@ -27,12 +27,19 @@ public:
         Vec3 torque = Vec3::Zero();
     };
 
-    /// Pairs per partition for a list of nPairs: at most 2048, which keeps a partition's
-    /// buffer in the cache, but fewer in a short list so that it has about 8 partitions for
-    /// the threads to share evenly; no fewer than 256, as a sphere with slots in more
-    /// partitions costs its gather more.
-    static std::int32_t pairsPerPartition(std::int32_t nPairs) {
-        return std::clamp(nPairs / 8, std::int32_t(256), std::int32_t(2048));
+    /// Number of partitions for a list of nPairs, which are then cut as evenly as the count
+    /// allows (sizes differ by one pair at most). Partitions hold at most 2048 pairs, which
+    /// keeps a buffer in the cache, and no fewer than 256 where the list allows it (a sphere
+    /// with slots in more partitions costs its gather more). Beyond 256 pairs the count is a
+    /// multiple of 8, so that the static schedule gives 1, 2, 4 or 8 threads the same number
+    /// of pairs: 8 partitions of 650 pairs each, not 8 of 650 and a ninth of the rest, which
+    /// split 5 against 4 on two threads had given one thread 62% of the pairs.
+    static std::int32_t partitionCount(std::int32_t nPairs) {
+        constexpr std::int32_t kLargest = 2048, kSmallest = 256, kMultiple = 8;
+        if (nPairs <= kSmallest) return nPairs > 0 ? 1 : 0;
+        if (nPairs < kMultiple * kSmallest) return nPairs / kSmallest;
+        const std::int32_t perGroup = kMultiple * kLargest;
+        return kMultiple * ((nPairs + perGroup - 1) / perGroup);
     }
 
     /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres.

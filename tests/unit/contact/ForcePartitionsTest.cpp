@@ -1,0 +1,98 @@
+#include "abrade/contact/ForcePartitions.hpp"
+#include "abrade/contact/ContactSet.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace abrade {
+namespace force_partitions_test {
+
+/// nPairs distinct keys over `spheres` spheres, ascending as a contact list's, each pair of
+/// two distinct spheres.
+std::vector<std::uint64_t> sortedKeys(std::int32_t nPairs, std::int32_t spheres,
+                                      std::uint32_t seed) {
+    std::mt19937 random(seed);
+    std::uniform_int_distribution<std::int32_t> sphere(0, spheres - 1);
+    std::set<std::uint64_t> keys;
+    while (std::int32_t(keys.size()) < nPairs) {
+        const std::int32_t a = sphere(random), b = sphere(random);
+        if (a != b) keys.insert(pairKey(std::min(a, b), std::max(a, b)));
+    }
+    return {keys.begin(), keys.end()};
+}
+
+TEST(ForcePartitions, CutsEveryListIntoEvenPartitionsThatTwoThreadsShareEqually) {
+    for (const std::int32_t n :
+         {0, 1, 255, 256, 257, 600, 2047, 2048, 5200, 5300, 16384, 16385, 24000, 81000}) {
+        SCOPED_TRACE(n);
+        ForcePartitions partitions;
+        partitions.build(sortedKeys(n, 4 * n + 2, 7), std::size_t(4 * n + 2));
+        const std::int32_t count = partitions.count();
+        EXPECT_EQ(count, ForcePartitions::partitionCount(n));
+        if (n == 0) {
+            EXPECT_EQ(count, 0);
+            continue;
+        }
+        std::int32_t least = n, most = 0, next = 0;
+        for (std::int32_t p = 0; p < count; ++p) {
+            EXPECT_EQ(partitions.firstPair(p), next); // consecutive, covering every pair
+            next = partitions.endPair(p);
+            least = std::min(least, next - partitions.firstPair(p));
+            most = std::max(most, next - partitions.firstPair(p));
+        }
+        EXPECT_EQ(next, n);
+        EXPECT_LE(most - least, 1);
+        EXPECT_LE(most, 2048);
+        if (n >= 256) {
+            EXPECT_GE(least, 256);
+        }
+        if (n >= 2048) {
+            EXPECT_EQ(count % 8, 0);
+        }
+    }
+    // The case that split 5 against 4 partitions on two threads with 650-pair partitions.
+    EXPECT_EQ(ForcePartitions::partitionCount(5300), 8);
+}
+
+TEST(ForcePartitions, GathersEverySpheresPairForcesWhereverThePartitionsCut) {
+    for (const std::int32_t n : {300, 5300, 20000}) {
+        SCOPED_TRACE(n);
+        const std::int32_t spheres = n / 3; // about six pairs a sphere, across partitions
+        const std::vector<std::uint64_t> keys = sortedKeys(n, spheres, 11);
+        ForcePartitions partitions;
+        partitions.build(keys, std::size_t(spheres));
+        // Pair k pushes its first sphere by −f_k and its second by +f_k (f_k = (k, 1, −k)),
+        // with torques of 2 f_k on both; the expected sums are summed here directly.
+        std::vector<Vec3> force(std::size_t(spheres), Vec3::Zero());
+        for (std::int32_t p = 0; p < partitions.count(); ++p) {
+            ForcePartitions::Accumulator* buffer = partitions.clearedBuffer(p);
+            for (std::int32_t k = partitions.firstPair(p); k < partitions.endPair(p); ++k) {
+                const Vec3 f(k, 1, -k);
+                buffer[partitions.pairSlots(k)[0]].force -= f;
+                buffer[partitions.pairSlots(k)[0]].torque += 2 * f;
+                buffer[partitions.pairSlots(k)[1]].force += f;
+                buffer[partitions.pairSlots(k)[1]].torque += 2 * f;
+                force[std::size_t(keyFirst(keys[std::size_t(k)]))] -= f;
+                force[std::size_t(keySecond(keys[std::size_t(k)]))] += f;
+            }
+        }
+        std::vector<Vec3> torque(std::size_t(spheres), Vec3::Zero());
+        for (std::int32_t k = 0; k < n; ++k) {
+            torque[std::size_t(keyFirst(keys[std::size_t(k)]))] += 2 * Vec3(k, 1, -k);
+            torque[std::size_t(keySecond(keys[std::size_t(k)]))] += 2 * Vec3(k, 1, -k);
+        }
+        for (std::int32_t s = 0; s < spheres; ++s) {
+            const ForcePartitions::Accumulator sum = partitions.gather(s);
+            // Integers well below 2^53: every sum is exact in any order.
+            EXPECT_EQ(sum.force, force[std::size_t(s)]) << "sphere " << s;
+            EXPECT_EQ(sum.torque, torque[std::size_t(s)]) << "sphere " << s;
+        }
+    }
+}
+
+} // namespace force_partitions_test
+} // namespace abrade
