@@ -13,6 +13,7 @@
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/SamplePreparation.hpp"
 #include "abrade/lab/StageFault.hpp"
+#include "abrade/lab/StateSettings.hpp"
 #include "abrade/lab/TriaxialSequence.hpp"
 
 #include <fmt/core.h>
@@ -47,7 +48,8 @@ void makeSample(const SampleOptions& o) {
     }
 
     std::filesystem::create_directories(out);
-    saveSampleCheckpoint(out / "sample.ckpt", *sample.sim, sample.cell);
+    saveSampleCheckpoint(out / "sample.ckpt", *sample.sim, sample.cell, nullptr, nullptr, nullptr,
+                         sampleSettings(config));
     writeGradingCsv(out / "grading.csv", sample.report.grading);
     writeSimulationFrame(*sample.sim, out / "particles.vtu", out / "walls.vtu",
                          cellWallView(*sample.sim, sample.cell));

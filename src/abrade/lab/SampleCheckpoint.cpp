@@ -14,6 +14,7 @@ namespace {
 constexpr std::string_view kCellSection = "lab.cell";
 constexpr std::string_view kTestSection = "lab.shear-test";
 constexpr std::string_view kStageSection = "lab.isotropic-stage";
+constexpr std::string_view kSettingsSection = "lab.settings";
 
 /// The fields of a ShearTestState, in file order, for the writer or the reader.
 template <class Archive, class State> void testFields(Archive& a, State& t) {
@@ -39,11 +40,19 @@ template <class Archive, class State> void stageFields(Archive& a, State& s) {
     a(s.firstStep);
 }
 
+std::optional<std::string> settingsOf(const CheckpointReader& reader) {
+    if (!reader.hasSection(kSettingsSection)) return std::nullopt;
+    CheckpointSectionReader section = reader.section(kSettingsSection);
+    std::string settings = section.read<std::string>();
+    section.finish();
+    return settings;
+}
+
 } // namespace
 
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
                                   const ClumpWear* wear, const ShearTestState* test,
-                                  const IsotropicStageState* stage) {
+                                  const IsotropicStageState* stage, std::string_view settings) {
     CheckpointWriter writer;
     sim.save(writer);
     CheckpointSectionWriter& s = writer.section(kCellSection);
@@ -64,13 +73,15 @@ CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cel
         auto write = [&](const auto& value) { t.write(value); };
         stageFields(write, *stage);
     }
+    if (!settings.empty()) writer.section(kSettingsSection).write(settings);
     return writer;
 }
 
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
                           const TriaxialCell& cell, const ClumpWear* wear,
-                          const ShearTestState* test, const IsotropicStageState* stage) {
-    sampleCheckpoint(sim, cell, wear, test, stage).write(path);
+                          const ShearTestState* test, const IsotropicStageState* stage,
+                          std::string_view settings) {
+    sampleCheckpoint(sim, cell, wear, test, stage, settings).write(path);
 }
 
 PreparedSample readSampleCheckpoint(const CheckpointReader& reader, int threads) {
@@ -106,7 +117,7 @@ PreparedSample loadSampleCheckpoint(const std::filesystem::path& path, int threa
 WornSample loadWornSample(const std::filesystem::path& path, int threads,
                           const WearSettings& settings) {
     const CheckpointReader reader(path);
-    WornSample worn{readSampleCheckpoint(reader, threads), nullptr, {}, {}};
+    WornSample worn{readSampleCheckpoint(reader, threads), nullptr, {}, {}, {}};
     Simulation& sim = *worn.sample.sim;
     worn.wear = reader.hasSection("lab.wear")
                     ? std::make_unique<ClumpWear>(ClumpWear::restore(reader, sim, settings))
@@ -132,7 +143,12 @@ WornSample loadWornSample(const std::filesystem::path& path, int threads,
               std::isfinite(stage.startTime) && stage.startTime <= sim.time()))
             t.fail("the isotropic stage state is inconsistent");
     }
+    worn.settings = settingsOf(reader);
     return worn;
+}
+
+std::optional<std::string> recordedSettings(const std::filesystem::path& path) {
+    return settingsOf(CheckpointReader(path));
 }
 
 } // namespace abrade

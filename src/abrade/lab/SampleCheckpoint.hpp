@@ -12,23 +12,28 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 
 namespace abrade {
 
 /// The checkpoint of a simulation and its cell, assembled in memory, with the wear state when
 /// `wear` is given (section "lab.wear"), the state of a running shear test when `test` is
-/// (section "lab.shear-test") and that of a running isotropic stage when `stage` is (section
-/// "lab.isotropic-stage").
+/// (section "lab.shear-test"), that of a running isotropic stage when `stage` is (section
+/// "lab.isotropic-stage") and the experiment settings that made the state when `settings` is
+/// not empty (section "lab.settings"; lab/StateSettings.hpp).
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
                                   const ClumpWear* wear = nullptr,
                                   const ShearTestState* test = nullptr,
-                                  const IsotropicStageState* stage = nullptr);
+                                  const IsotropicStageState* stage = nullptr,
+                                  std::string_view settings = {});
 
-/// Writes sampleCheckpoint(sim, cell, wear, test, stage) to `path` atomically.
+/// Writes sampleCheckpoint(sim, cell, wear, test, stage, settings) to `path` atomically.
 void saveSampleCheckpoint(const std::filesystem::path& path, const Simulation& sim,
                           const TriaxialCell& cell, const ClumpWear* wear = nullptr,
                           const ShearTestState* test = nullptr,
-                          const IsotropicStageState* stage = nullptr);
+                          const IsotropicStageState* stage = nullptr,
+                          std::string_view settings = {});
 
 /// A simulation and its cell read back from `path` (the report is not stored), with
 /// `threads` worker threads. Throws InputError naming the file for a missing, corrupted,
@@ -47,10 +52,19 @@ struct WornSample {
     ShearTestState test;
     /// The running isotropic stage saved with it, if any.
     std::optional<IsotropicStageState> stage;
+    /// The experiment settings recorded with it; none in a file written before checkpoints
+    /// recorded them.
+    std::optional<std::string> settings;
 };
 
-/// loadSampleCheckpoint, and the wear state with `settings`. Throws InputError naming the
-/// file for a damaged or mismatched wear section, or an inconsistent test or stage state.
+/// The experiment settings recorded in the checkpoint at `path` (section "lab.settings"), or
+/// none for a file written before checkpoints recorded them. Throws InputError as
+/// CheckpointReader does for a damaged file.
+std::optional<std::string> recordedSettings(const std::filesystem::path& path);
+
+/// loadSampleCheckpoint, and the wear state with `settings`, and the recorded settings. Throws
+/// InputError naming the file for a damaged or mismatched wear section, or an inconsistent test or
+/// stage state.
 WornSample loadWornSample(const std::filesystem::path& path, int threads,
                           const WearSettings& settings);
 

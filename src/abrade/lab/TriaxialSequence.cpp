@@ -8,6 +8,7 @@
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/ShearTest.hpp"
 #include "abrade/lab/StageFault.hpp"
+#include "abrade/lab/StateSettings.hpp"
 #include "abrade/lab/WearSetup.hpp"
 
 #include <fmt/format.h>
@@ -118,7 +119,9 @@ std::filesystem::path testCheckpointPath(const SeriesLayout& series, const Shear
 void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::filesystem::path& out,
                          bool resume, const ProgressSink& progress) {
     const std::filesystem::path sampleFile = sampleCheckpointPath(out);
+    const std::string settings = sampleSettings(config);
     if (resume && std::filesystem::exists(sampleFile)) {
+        checkStateSettings(sampleFile, recordedSettings(sampleFile), settings);
         progress(fmt::format("[sample] resumed from {}", sampleFile.string()));
         return;
     }
@@ -127,7 +130,7 @@ void prepareSampleOnDisk(const TriaxialExperimentConfig& config, const std::file
         PreparationCheckpoint{preparationCheckpointPath(out), config.output.checkpointInterval,
                               resume});
     std::filesystem::create_directories(sampleFile.parent_path());
-    saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell);
+    saveSampleCheckpoint(sampleFile, *sample.sim, sample.cell, nullptr, nullptr, nullptr, settings);
     writeGradingCsv(out / kSampleFolder / "grading.csv", sample.report.grading);
     writeFileAtomically(out / kSampleFolder / "sample.md",
                         formatSampleReport(sample.report, config.particles.grading.name));
@@ -143,6 +146,9 @@ std::size_t stagesOnDisk(const TriaxialExperimentConfig& config, const SeriesLay
     for (std::size_t i = config.stages.size(); i-- > 0;) {
         const std::filesystem::path file = stageCheckpointPath(series, config.stages[i]);
         if (!std::filesystem::exists(file)) continue;
+        // Its record holds the stages before it too, whose checkpoints the tests take up.
+        checkStateSettings(file, recordedSettings(file),
+                           stageSettings(config, series.coefficient, i));
         progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
                              file.string()));
         // Left by a run stopped between the stage's last two writes.
@@ -175,6 +181,8 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
             throw InputError(fmt::format("{}: not a checkpoint of stage '{}' (it holds no state "
                                          "of that stage); remove it to make the stage again",
                                          midway.string(), next.name));
+        checkStateSettings(midway, state.settings,
+                           stageSettings(config, series.coefficient, first));
         progress(fmt::format("[{}/{}] continued from {} (step {}, {:.4f} s into the stage)",
                              series.name, next.name, midway.string(), state.sample.sim->stepCount(),
                              state.sample.sim->time() - state.stage->startTime));
@@ -185,10 +193,11 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
         Simulation& sim = *state.sample.sim;
         const std::filesystem::path folder = series.folder / stage.name;
         const std::filesystem::path running = runningStageCheckpointPath(series, stage);
+        const std::string settings = stageSettings(config, series.coefficient, i);
         const IsotropicCheckpoints checkpoints{[&](const IsotropicStageState& now) {
                                                    saveSampleCheckpoint(
                                                        running, sim, state.sample.cell,
-                                                       state.wear.get(), nullptr, &now);
+                                                       state.wear.get(), nullptr, &now, settings);
                                                },
                                                config.output.checkpointInterval};
         const bool goesOn = i == first && continued;
@@ -201,7 +210,7 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                                       *state.wear, inSeries, start, checkpoints);
                      });
         saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
-                             state.wear.get());
+                             state.wear.get(), nullptr, nullptr, settings);
         std::filesystem::remove(running);
         progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
                              "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa, mass "
@@ -221,9 +230,13 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
     const IsotropicStageConfig& stage = config.stages.at(test.fromStage);
     const std::filesystem::path checkpoint = testCheckpointPath(series, test);
     const bool midway = resume && std::filesystem::exists(checkpoint);
+    const std::filesystem::path from = midway ? checkpoint : stageCheckpointPath(series, stage);
     WornSample state =
-        loadWornSample(midway ? checkpoint : stageCheckpointPath(series, stage),
-                       threadsOf(config.run), wearSettings(config.wear, series.coefficient));
+        loadWornSample(from, threadsOf(config.run), wearSettings(config.wear, series.coefficient));
+    const std::string settings = testSettings(config, series.coefficient, index);
+    checkStateSettings(from, state.settings,
+                       midway ? settings
+                              : stageSettings(config, series.coefficient, test.fromStage));
     Simulation& sim = *state.sample.sim;
     // From its stage's checkpoint: that stage set the skin and the safety factor already, but
     // a checkpoint made before the file changed them takes the file's.
@@ -251,7 +264,7 @@ void runShearTestFromCheckpoint(const TriaxialExperimentConfig& config, const Se
     }
     outputs.checkpointInterval = config.output.checkpointInterval;
     outputs.checkpoint = [&](const ShearTestState& now) {
-        saveSampleCheckpoint(checkpoint, sim, cell, state.wear.get(), &now);
+        saveSampleCheckpoint(checkpoint, sim, cell, state.wear.get(), &now, nullptr, settings);
     };
     runStage(fmt::format("test '{}'", test.name), (series.subfolder / test.name).string(),
              state.sample, [&] {

@@ -1,6 +1,7 @@
 // The sequence on disk: its isotropic stages and tests run with the triaxial stages' Verlet
 // skin, not the one the sample was deposited with, and the file's safety factor; a running
-// checkpoint that is not its stage's is refused, naming the file.
+// checkpoint that is not its stage's is refused, naming the file; so is, on resuming, a
+// checkpoint made with settings other than the file's.
 
 #include "abrade/lab/TriaxialSequence.hpp"
 
@@ -66,6 +67,56 @@ TEST(TriaxialSequence, ARunningCheckpointWithoutItsStagesStateIsRefused) {
         EXPECT_NE(message.find("not a checkpoint of stage 'iso'"), std::string::npos) << message;
     }
     EXPECT_FALSE(std::filesystem::exists(stageCheckpointPath(series, config.stages[0])));
+}
+
+/// The InputError message of `run`, or "" if it throws none.
+template <class Run> std::string inputError(Run&& run) {
+    try {
+        run();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(TriaxialSequence, AStageCheckpointMadeWithAnotherPressureIsNotTakenUp) {
+    const std::filesystem::path out = freshFolder("sequence-other-settings");
+    TriaxialExperimentConfig config = oneStageSampleOnDisk(out);
+    config.tests = {test::shortShear(0.3, 0.002)};
+    const SeriesLayout series = seriesLayouts(config, out).front();
+    runIsotropicStages(config, series, out, false, test::smallSampleServo(), quiet);
+    const std::filesystem::path stage = stageCheckpointPath(series, config.stages[0]);
+    // The same file resumes: the stage is done, nothing runs again.
+    EXPECT_EQ(inputError([&] {
+                  runIsotropicStages(config, series, out, true, test::smallSampleServo(), quiet);
+              }),
+              "");
+
+    TriaxialExperimentConfig changed = config;
+    changed.stages[0].pressure = 6e3;
+    const std::string expected =
+        stage.string() +
+        ": made with other settings than the experiment's (stage[0].pressure was 5000 there "
+        "and is 6000 in the experiment file now)";
+    std::string message = inputError(
+        [&] { runIsotropicStages(changed, series, out, true, test::smallSampleServo(), quiet); });
+    EXPECT_EQ(message.rfind(expected, 0), 0u) << message;
+    // A test run on its own (`--job`) from that stage is refused as well.
+    message = inputError([&] {
+        runShearTestFromCheckpoint(changed, series, 0, false, test::smallSampleServo(), quiet);
+    });
+    EXPECT_EQ(message.rfind(expected, 0), 0u) << message;
+    EXPECT_FALSE(
+        std::filesystem::exists(testSeriesPath(series, config.tests[0]).string() + ".partial"));
+    // Another sample: its checkpoint is refused at the seed.
+    changed = config;
+    changed.run.seed = 2;
+    message = inputError([&] { prepareSampleOnDisk(changed, out, true, quiet); });
+    EXPECT_NE(message.find(sampleCheckpointPath(out).string() +
+                           ": made with other settings than the experiment's (run.seed was 1 "
+                           "there and is 2 in the experiment file now)"),
+              std::string::npos)
+        << message;
 }
 
 } // namespace triaxial_sequence_test
