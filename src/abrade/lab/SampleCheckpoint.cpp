@@ -40,14 +40,6 @@ template <class Archive, class State> void stageFields(Archive& a, State& s) {
     a(s.firstStep);
 }
 
-std::optional<std::string> settingsOf(const CheckpointReader& reader) {
-    if (!reader.hasSection(kSettingsSection)) return std::nullopt;
-    CheckpointSectionReader section = reader.section(kSettingsSection);
-    std::string settings = section.read<std::string>();
-    section.finish();
-    return settings;
-}
-
 } // namespace
 
 CheckpointWriter sampleCheckpoint(const Simulation& sim, const TriaxialCell& cell,
@@ -143,12 +135,20 @@ WornSample loadWornSample(const std::filesystem::path& path, int threads,
               std::isfinite(stage.startTime) && stage.startTime <= sim.time()))
             t.fail("the isotropic stage state is inconsistent");
     }
-    worn.settings = settingsOf(reader);
+    worn.settings = recordedSettings(reader);
     return worn;
 }
 
+std::optional<std::string> recordedSettings(const CheckpointReader& reader) {
+    if (!reader.hasSection(kSettingsSection)) return std::nullopt;
+    CheckpointSectionReader section = reader.section(kSettingsSection);
+    std::string settings = section.read<std::string>();
+    section.finish();
+    return settings;
+}
+
 std::optional<std::string> recordedSettings(const std::filesystem::path& path) {
-    return settingsOf(CheckpointReader(path));
+    return recordedSettings(CheckpointReader(path));
 }
 
 } // namespace abrade

@@ -61,6 +61,8 @@ struct WornSample {
 /// none for a file written before checkpoints recorded them. Throws InputError as
 /// CheckpointReader does for a damaged file.
 std::optional<std::string> recordedSettings(const std::filesystem::path& path);
+/// The same from an open checkpoint.
+std::optional<std::string> recordedSettings(const CheckpointReader& reader);
 
 /// loadSampleCheckpoint, and the wear state with `settings`, and the recorded settings. Throws
 /// InputError naming the file for a damaged or mismatched wear section, or an inconsistent test or

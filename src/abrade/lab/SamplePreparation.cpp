@@ -6,6 +6,7 @@
 #include "abrade/lab/MaterialConversion.hpp"
 #include "abrade/lab/SampleCheckpoint.hpp"
 #include "abrade/lab/StageFault.hpp"
+#include "abrade/lab/StateSettings.hpp"
 #include "abrade/shape/ParticleShape.hpp"
 #include "abrade/sim/ClumpPlacement.hpp"
 
@@ -63,11 +64,14 @@ template <class Archive, class State> void preparationFields(Archive& a, State& 
 /// phase has its own name in messages.
 class PhaseRunner {
 public:
+    /// `settings`: what the checkpoints record as the settings of the state
+    /// (lab/StateSettings.hpp).
     PhaseRunner(PreparedSample& sample, PreparationState& state,
-                const PreparationCheckpoint& checkpoint, Clock::time_point start,
-                const ProgressSink& progress)
+                const PreparationCheckpoint& checkpoint, std::string settings,
+                Clock::time_point start, const ProgressSink& progress)
         : m_sample(sample), m_sim(*sample.sim), m_cell(sample.cell), m_state(state),
-          m_checkpoint(checkpoint), m_start(start), m_progress(progress),
+          m_checkpoint(checkpoint), m_settings(std::move(settings)), m_start(start),
+          m_progress(progress),
           m_nextCheckpoint((m_sim.stepCount() / checkpoint.interval + 1) * checkpoint.interval) {}
 
     /// Steps until the sample is at rest under gravity: every clump's unbalanced force below
@@ -148,7 +152,8 @@ public:
     /// Writes the preparation's checkpoint (engine, cell, state) to checkpoint.file.
     void save() {
         m_state.wallSeconds = std::chrono::duration<double>(Clock::now() - m_start).count();
-        CheckpointWriter writer = sampleCheckpoint(m_sim, m_cell);
+        CheckpointWriter writer =
+            sampleCheckpoint(m_sim, m_cell, nullptr, nullptr, nullptr, m_settings);
         CheckpointSectionWriter& section = writer.section(kPreparationSection);
         auto write = [&](const auto& value) { section.write(value); };
         preparationFields(write, m_state);
@@ -201,16 +206,19 @@ private:
     const TriaxialCell& m_cell;
     PreparationState& m_state;
     const PreparationCheckpoint& m_checkpoint;
+    std::string m_settings;
     Clock::time_point m_start;
     const ProgressSink& m_progress;
     Clock::time_point m_last = Clock::now();
     std::int64_t m_nextCheckpoint;
 };
 
-/// The preparation saved in `file`, and its state.
+/// The preparation saved in `file`, and its state; InputError if it was made with other
+/// settings than `settings`.
 PreparedSample resumePreparation(const std::filesystem::path& file, int threads,
-                                 PreparationState& state) {
+                                 const std::string& settings, PreparationState& state) {
     const CheckpointReader reader(file);
+    checkStateSettings(file, recordedSettings(reader), settings);
     PreparedSample sample = readSampleCheckpoint(reader, threads);
     CheckpointSectionReader section = reader.section(kPreparationSection);
     auto read = [&](auto& value) { section.read(value); };
@@ -356,7 +364,8 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     const bool resumed =
         checkpoint.resume && !checkpoint.file.empty() && std::filesystem::exists(checkpoint.file);
     if (resumed) {
-        result = resumePreparation(checkpoint.file, runSettings(config.run).threads, state);
+        result = resumePreparation(checkpoint.file, runSettings(config.run).threads,
+                                   sampleSettings(config, PhaseEnd::Open), state);
         progress(fmt::format("[sample] resumed from {} (step {}, t = {:.4f} s)",
                              checkpoint.file.string(), result.sim->stepCount(),
                              result.sim->time()));
@@ -371,7 +380,8 @@ PreparedSample prepareSample(const TriaxialExperimentConfig& config, const Progr
     // Wall time counts the runs before a resume too.
     const Clock::time_point origin = start - std::chrono::duration_cast<Clock::duration>(
                                                  std::chrono::duration<double>(state.wallSeconds));
-    PhaseRunner phases(result, state, checkpoint, origin, progress);
+    PhaseRunner phases(result, state, checkpoint, sampleSettings(config, PhaseEnd::Open), origin,
+                       progress);
     const Real friction = config.materials[particles.material].friction;
     if (!resumed) {
         sim.setGravity(Vec3(0, 0, -sample.gravity));

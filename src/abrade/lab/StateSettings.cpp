@@ -49,7 +49,7 @@ std::string fileBytes(const std::filesystem::path& path) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void addSample(SettingsRecord& r, const TriaxialExperimentConfig& c) {
+void addSample(SettingsRecord& r, const TriaxialExperimentConfig& c, PhaseEnd end) {
     r.add("run.damping", c.run.damping);
     r.add("run.seed", c.run.seed);
     for (std::size_t m = 0; m < c.materials.size(); ++m) {
@@ -85,13 +85,14 @@ void addSample(SettingsRecord& r, const TriaxialExperimentConfig& c) {
     r.add("sample.deposition_friction", s.depositionFriction);
     r.add("sample.platen_speed", s.platenSpeed);
     r.add("sample.seating_stress", s.seatingStress);
+    if (end == PhaseEnd::Open) return;
     r.add("sample.rest_ratio", s.restRatio);
     r.add("sample.rest_speed", s.restSpeed);
     r.add("sample.max_settle_time", s.maxSettleTime);
 }
 
 void addStages(SettingsRecord& r, const TriaxialExperimentConfig& c, Real wearCoefficient,
-               std::size_t last) {
+               std::size_t last, PhaseEnd end) {
     const CellConfig& cell = c.cell;
     r.add("cell.membrane_around", cell.membraneAround);
     r.add("cell.membrane_rows", cell.membraneRows);
@@ -113,6 +114,7 @@ void addStages(SettingsRecord& r, const TriaxialExperimentConfig& c, Real wearCo
         const std::string key = fmt::format("stage[{}].", i);
         r.add(key + "name", stage.name);
         r.add(key + "pressure", stage.pressure);
+        if (i == last && end == PhaseEnd::Open) break;
         r.add(key + "stress_tolerance", stage.stressTolerance);
         r.add(key + "rest_ratio", stage.restRatio);
         r.add(key + "max_time", stage.maxTime);
@@ -138,17 +140,17 @@ std::string valueOf(const std::string& line) {
 
 } // namespace
 
-std::string sampleSettings(const TriaxialExperimentConfig& config) {
+std::string sampleSettings(const TriaxialExperimentConfig& config, PhaseEnd end) {
     SettingsRecord record;
-    addSample(record, config);
+    addSample(record, config, end);
     return record.text();
 }
 
 std::string stageSettings(const TriaxialExperimentConfig& config, Real wearCoefficient,
-                          std::size_t stage) {
+                          std::size_t stage, PhaseEnd end) {
     SettingsRecord record;
-    addSample(record, config);
-    addStages(record, config, wearCoefficient, stage);
+    addSample(record, config, PhaseEnd::Reached);
+    addStages(record, config, wearCoefficient, stage, end);
     return record.text();
 }
 
@@ -156,8 +158,8 @@ std::string testSettings(const TriaxialExperimentConfig& config, Real wearCoeffi
                          std::size_t test) {
     const ShearTestConfig& t = config.tests.at(test);
     SettingsRecord record;
-    addSample(record, config);
-    addStages(record, config, wearCoefficient, t.fromStage);
+    addSample(record, config, PhaseEnd::Reached);
+    addStages(record, config, wearCoefficient, t.fromStage, PhaseEnd::Reached);
     record.add("test.name", t.name);
     record.add("test.from", config.stages.at(t.fromStage).name);
     record.add("test.stress_controlled_ratio", t.stressControlledRatio);

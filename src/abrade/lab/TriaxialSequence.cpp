@@ -182,7 +182,7 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                          "of that stage); remove it to make the stage again",
                                          midway.string(), next.name));
         checkStateSettings(midway, state.settings,
-                           stageSettings(config, series.coefficient, first));
+                           stageSettings(config, series.coefficient, first, PhaseEnd::Open));
         progress(fmt::format("[{}/{}] continued from {} (step {}, {:.4f} s into the stage)",
                              series.name, next.name, midway.string(), state.sample.sim->stepCount(),
                              state.sample.sim->time() - state.stage->startTime));
@@ -193,13 +193,14 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
         Simulation& sim = *state.sample.sim;
         const std::filesystem::path folder = series.folder / stage.name;
         const std::filesystem::path running = runningStageCheckpointPath(series, stage);
-        const std::string settings = stageSettings(config, series.coefficient, i);
-        const IsotropicCheckpoints checkpoints{[&](const IsotropicStageState& now) {
-                                                   saveSampleCheckpoint(
-                                                       running, sim, state.sample.cell,
-                                                       state.wear.get(), nullptr, &now, settings);
-                                               },
-                                               config.output.checkpointInterval};
+        const std::string runningSettings =
+            stageSettings(config, series.coefficient, i, PhaseEnd::Open);
+        const IsotropicCheckpoints checkpoints{
+            [&](const IsotropicStageState& now) {
+                saveSampleCheckpoint(running, sim, state.sample.cell, state.wear.get(), nullptr,
+                                     &now, runningSettings);
+            },
+            config.output.checkpointInterval};
         const bool goesOn = i == first && continued;
         const IsotropicStageState start = goesOn ? *state.stage : IsotropicStageState{};
         if (!goesOn) useStageSettings(sim, config);
@@ -210,7 +211,8 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                                       *state.wear, inSeries, start, checkpoints);
                      });
         saveSampleCheckpoint(stageCheckpointPath(series, stage), sim, state.sample.cell,
-                             state.wear.get(), nullptr, nullptr, settings);
+                             state.wear.get(), nullptr, nullptr,
+                             stageSettings(config, series.coefficient, i));
         std::filesystem::remove(running);
         progress(fmt::format("[{}/{}] done in {:.4f} s ({} steps): membrane {:.5g} Pa (vertices "
                              "{:.4g} to {:.4g}, sd {:.3g}), platens {:.5g} / {:.5g} Pa, mass "

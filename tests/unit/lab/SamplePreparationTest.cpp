@@ -181,6 +181,22 @@ TEST(SamplePreparation, AResumedPreparationGetsARaisedTimeLimit) {
     config.sample.maxSettleTime = 0.04;
     EXPECT_THROW(prepareSample(config, quiet, checkpoint), NumericalError);
     EXPECT_GT(savedTime(), 0.03) << "first stop at " << first << " s";
+    // The same with the rest criteria eased, as the message suggests; but a preparation of
+    // another sample (another seed) is not taken up.
+    config.sample.maxSettleTime = 0.05;
+    config.sample.restRatio = 2e-12;
+    EXPECT_THROW(prepareSample(config, quiet, checkpoint), NumericalError);
+    config.run.seed = 5;
+    try {
+        prepareSample(config, quiet, checkpoint);
+        FAIL() << "a preparation made with seed 1 was resumed with seed 5";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(checkpoint.file.string() +
+                                             ": made with other settings than the experiment's "
+                                             "(run.seed was 1 there and is 5"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(SamplePreparation, TheSampleCheckpointContinuesBitForBit) {

@@ -66,6 +66,26 @@ TEST(StateSettings, EachRecordHoldsWhatItsStateDependsOn) {
     EXPECT_EQ(sampleSettings(config), sample);
 }
 
+TEST(StateSettings, ThePhaseStillRunningIsRecordedWithoutItsEndCriteria) {
+    const TriaxialExperimentConfig config = twoStages(freshFolder("state-settings-open"));
+    const std::string preparing = sampleSettings(config, PhaseEnd::Open);
+    EXPECT_NE(preparing.find("sample.seating_stress = "), std::string::npos) << preparing;
+    for (const char* key : {"sample.rest_ratio", "sample.rest_speed", "sample.max_settle_time"}) {
+        EXPECT_EQ(preparing.find(key), std::string::npos) << key;
+        EXPECT_NE(sampleSettings(config).find(key), std::string::npos) << key;
+    }
+    // The second stage running: the first one's criteria in, its own out.
+    const std::string running = stageSettings(config, 0, 1, PhaseEnd::Open);
+    EXPECT_NE(running.find("stage[0].max_time = "), std::string::npos) << running;
+    EXPECT_NE(running.find("stage[1].pressure = "), std::string::npos) << running;
+    for (const char* key :
+         {"stage[1].stress_tolerance", "stage[1].rest_ratio", "stage[1].max_time"}) {
+        EXPECT_EQ(running.find(key), std::string::npos) << key;
+        EXPECT_NE(stageSettings(config, 0, 1).find(key), std::string::npos) << key;
+    }
+    EXPECT_NE(running.find("sample.max_settle_time = "), std::string::npos) << running;
+}
+
 TEST(StateSettings, NumericsTheStagesTakeFromTheFileAndTheTemplatesPathAreLeftOut) {
     const std::filesystem::path out = freshFolder("state-settings-numerics");
     const TriaxialExperimentConfig config = twoStages(out);
