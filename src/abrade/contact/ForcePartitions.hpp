@@ -30,16 +30,16 @@ public:
     /// Number of partitions for a list of nPairs, which are then cut as evenly as the count
     /// allows (sizes differ by one pair at most). Partitions hold at most 2048 pairs, which
     /// keeps a buffer in the cache, and no fewer than 256 where the list allows it (a sphere
-    /// with slots in more partitions costs its gather more). Beyond 256 pairs the count is a
-    /// multiple of 8, so that the static schedule gives 1, 2, 4 or 8 threads the same number
-    /// of pairs: 8 partitions of 650 pairs each, not 8 of 650 and a ninth of the rest, which
-    /// split 5 against 4 on two threads had given one thread 62% of the pairs.
+    /// with slots in more partitions costs its gather more). From 2048 pairs on there are at
+    /// least 8 and their count is a multiple of 4, so that the static schedule gives 1, 2 or 4
+    /// threads the same number of pairs: 8 partitions of 662 pairs, not 8 of 662 and a ninth
+    /// of the rest, which split 5 against 4 on two threads had given one thread 62% of them.
     static std::int32_t partitionCount(std::int32_t nPairs) {
-        constexpr std::int32_t kLargest = 2048, kSmallest = 256, kMultiple = 8;
+        constexpr std::int32_t kLargest = 2048, kSmallest = 256, kLeast = 8, kMultiple = 4;
         if (nPairs <= kSmallest) return nPairs > 0 ? 1 : 0;
-        if (nPairs < kMultiple * kSmallest) return nPairs / kSmallest;
-        const std::int32_t perGroup = kMultiple * kLargest;
-        return kMultiple * ((nPairs + perGroup - 1) / perGroup);
+        if (nPairs < kLeast * kSmallest) return nPairs / kSmallest;
+        const std::int32_t count = std::max(kLeast, (nPairs + kLargest - 1) / kLargest);
+        return kMultiple * ((count + kMultiple - 1) / kMultiple);
     }
 
     /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres.

@@ -51,11 +51,14 @@ TEST(ForcePartitions, CutsEveryListIntoEvenPartitionsThatTwoThreadsShareEqually)
             EXPECT_GE(least, 256);
         }
         if (n >= 2048) {
-            EXPECT_EQ(count % 8, 0);
+            EXPECT_GE(count, 8);
+            EXPECT_EQ(count % 4, 0);
         }
     }
-    // The case that split 5 against 4 partitions on two threads with 650-pair partitions.
+    // The case that split 5 against 4 partitions on two threads with 662-pair partitions, and
+    // B1d's 8000 spheres (23 882 candidate pairs): 12 of 1990, not 16 of 1493.
     EXPECT_EQ(ForcePartitions::partitionCount(5300), 8);
+    EXPECT_EQ(ForcePartitions::partitionCount(23882), 12);
 }
 
 TEST(ForcePartitions, GathersEverySpheresPairForcesWhereverThePartitionsCut) {
