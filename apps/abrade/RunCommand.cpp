@@ -120,7 +120,8 @@ void registerRunCommand(CLI::App& app) {
                     "triaxial: series and shear tests run at once (processes)")
         ->check(CLI::PositiveNumber);
     cmd->add_flag("--resume", options->resume,
-                  "triaxial: continue from the checkpoints and results in the output folder");
+                  "triaxial: continue from the checkpoints and results in the output folder "
+                  "(each checked against the settings it was made with)");
     CLI::Option* job =
         cmd->add_option("--job", options->job,
                         "triaxial: run only this job: SERIES (its isotropic stages) or "
