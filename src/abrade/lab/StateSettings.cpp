@@ -1,6 +1,7 @@
 #include "abrade/lab/StateSettings.hpp"
 
 #include "abrade/core/Error.hpp"
+#include "abrade/io/CheckpointFormat.hpp"
 
 #include <fmt/format.h>
 
@@ -32,17 +33,6 @@ private:
     std::string m_text;
 };
 
-/// FNV-1a, 64 bits: a fingerprint of the template's bytes (a change of content, not a
-/// safeguard against tampering).
-std::uint64_t fingerprint(const std::string& bytes) {
-    std::uint64_t hash = 14695981039346656037ull;
-    for (const unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
-
 std::string fileBytes(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot read the clump template", path.string()));
@@ -64,8 +54,9 @@ void addSample(SettingsRecord& r, const TriaxialExperimentConfig& c, PhaseEnd en
         }
     }
     const GradedParticlesConfig& p = c.particles;
-    r.add("particles.template (content fingerprint)",
-          fmt::format("{:016x}", fingerprint(fileBytes(p.templateFile))));
+    // The checkpoints' own CRC-32: it tells a changed template, not a forged one.
+    r.add("particles.template (CRC-32 of its bytes)",
+          fmt::format("{:08x}", checkpointChecksum(fileBytes(p.templateFile))));
     r.add("particles.material", p.material);
     r.add("particles.grading", p.grading.name);
     for (const SieveLimit& sieve : p.grading.sieves)

@@ -146,9 +146,6 @@ std::size_t stagesOnDisk(const TriaxialExperimentConfig& config, const SeriesLay
     for (std::size_t i = config.stages.size(); i-- > 0;) {
         const std::filesystem::path file = stageCheckpointPath(series, config.stages[i]);
         if (!std::filesystem::exists(file)) continue;
-        // Its record holds the stages before it too, whose checkpoints the tests take up.
-        checkStateSettings(file, recordedSettings(file),
-                           stageSettings(config, series.coefficient, i));
         progress(fmt::format("[{}/{}] resumed from {}", series.name, config.stages[i].name,
                              file.string()));
         // Left by a run stopped between the stage's last two writes.
@@ -165,7 +162,16 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                         const ProgressSink& progress) {
     std::filesystem::create_directories(series.folder);
     const std::size_t first = resume ? stagesOnDisk(config, series, progress) : 0;
-    if (first == config.stages.size()) return;
+    if (first == config.stages.size()) {
+        // Nothing to load: the last stage's record, which holds the stages before it too (the
+        // tests take up their checkpoints), is checked here.
+        if (first > 0) {
+            const std::filesystem::path last = stageCheckpointPath(series, config.stages.back());
+            checkStateSettings(last, recordedSettings(last),
+                               stageSettings(config, series.coefficient, first - 1));
+        }
+        return;
+    }
     // The next stage continues from its own checkpoint when a run stopped inside it.
     const IsotropicStageConfig& next = config.stages[first];
     const std::filesystem::path midway = runningStageCheckpointPath(series, next);
@@ -176,13 +182,17 @@ void runIsotropicStages(const TriaxialExperimentConfig& config, const SeriesLayo
                                            : sampleCheckpointPath(out);
     WornSample state =
         loadWornSample(from, threadsOf(config.run), wearSettings(config.wear, series.coefficient));
+    if (continued && (!state.stage || state.stage->stage != next.name))
+        throw InputError(fmt::format("{}: not a checkpoint of stage '{}' (it holds no state of "
+                                     "that stage); remove it to make the stage again",
+                                     midway.string(), next.name));
+    // Checked where it is taken up, whoever calls: also a series run alone (`--job`), whose
+    // sample the parent process did not check.
+    checkStateSettings(from, state.settings,
+                       continued ? stageSettings(config, series.coefficient, first, PhaseEnd::Open)
+                       : first > 0 ? stageSettings(config, series.coefficient, first - 1)
+                                   : sampleSettings(config));
     if (continued) {
-        if (!state.stage || state.stage->stage != next.name)
-            throw InputError(fmt::format("{}: not a checkpoint of stage '{}' (it holds no state "
-                                         "of that stage); remove it to make the stage again",
-                                         midway.string(), next.name));
-        checkStateSettings(midway, state.settings,
-                           stageSettings(config, series.coefficient, first, PhaseEnd::Open));
         progress(fmt::format("[{}/{}] continued from {} (step {}, {:.4f} s into the stage)",
                              series.name, next.name, midway.string(), state.sample.sim->stepCount(),
                              state.sample.sim->time() - state.stage->startTime));

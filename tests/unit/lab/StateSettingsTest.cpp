@@ -54,7 +54,7 @@ TEST(StateSettings, EachRecordHoldsWhatItsStateDependsOn) {
     EXPECT_EQ(stage1.rfind(stage0, 0), 0u);
     EXPECT_EQ(shear.rfind(stage1, 0), 0u);
     EXPECT_NE(sample.find("material[0].friction = "), std::string::npos) << sample;
-    EXPECT_NE(sample.find("particles.template (content fingerprint) = "), std::string::npos);
+    EXPECT_NE(sample.find("particles.template (CRC-32 of its bytes) = "), std::string::npos);
     EXPECT_NE(stage0.find("stage[0].pressure = " + fmt::format("{}", config.stages[0].pressure)),
               std::string::npos)
         << stage0;

@@ -108,15 +108,30 @@ TEST(TriaxialSequence, AStageCheckpointMadeWithAnotherPressureIsNotTakenUp) {
     EXPECT_EQ(message.rfind(expected, 0), 0u) << message;
     EXPECT_FALSE(
         std::filesystem::exists(testSeriesPath(series, config.tests[0]).string() + ".partial"));
-    // Another sample: its checkpoint is refused at the seed.
+    // A second stage added after it, the first one's pressure changed: iso.ckpt is refused
+    // where the second stage would take it up.
+    changed = config;
+    changed.stages.push_back(test::smallSampleStage());
+    changed.stages[1].name = "iso2";
+    changed.stages[0].pressure = 6e3;
+    message = inputError(
+        [&] { runIsotropicStages(changed, series, out, true, test::smallSampleServo(), quiet); });
+    EXPECT_EQ(message.rfind(expected, 0), 0u) << message;
+    EXPECT_FALSE(std::filesystem::exists(stageCheckpointPath(series, changed.stages[1])));
+    // Another sample: its checkpoint is refused at the seed, by the parent that would keep it
+    // and by a series run alone (`--job k0`) that would take it up.
     changed = config;
     changed.run.seed = 2;
+    const std::string seed = sampleCheckpointPath(out).string() +
+                             ": made with other settings than the experiment's (run.seed was 1 "
+                             "there and is 2 in the experiment file now)";
     message = inputError([&] { prepareSampleOnDisk(changed, out, true, quiet); });
-    EXPECT_NE(message.find(sampleCheckpointPath(out).string() +
-                           ": made with other settings than the experiment's (run.seed was 1 "
-                           "there and is 2 in the experiment file now)"),
-              std::string::npos)
-        << message;
+    EXPECT_EQ(message.rfind(seed, 0), 0u) << message;
+    std::filesystem::remove(stage);
+    message = inputError(
+        [&] { runIsotropicStages(changed, series, out, true, test::smallSampleServo(), quiet); });
+    EXPECT_EQ(message.rfind(seed, 0), 0u) << message;
+    EXPECT_FALSE(std::filesystem::exists(stage));
 }
 
 } // namespace triaxial_sequence_test
