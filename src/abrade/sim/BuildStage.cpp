@@ -13,6 +13,10 @@ namespace abrade {
 
 namespace {
 
+// Bodies per turn of the build's parallel pair search: 19 turns for the paper's 600 clumps,
+// 250 for B1d's 8000 spheres; few enough that taking one costs nothing beside its work.
+constexpr std::int32_t kBodiesPerBuildChunk = 32;
+
 // Member spheres of body i that can reach the bounding sphere (c, r) of another body.
 void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count, const Vec3& c,
                  Real reach, std::vector<SphereId>& out) {
@@ -83,14 +87,40 @@ void Simulation::appendMemberPairs(std::int32_t i, std::int32_t j, Real margin,
                 m_bodies.boundingRadius[j] + margin, nearA);
     membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j], m_bodies.position[i],
                 m_bodies.boundingRadius[i] + margin, nearB);
+    // Every member of one near every member of the other: most of a build's time. The test
+    // runs over plain arrays of the second body's members, vectorised, and only the pairs
+    // that pass it are appended.
+    const std::size_t nb = nearB.size();
+    scratch.bx.resize(nb);
+    scratch.by.resize(nb);
+    scratch.bz.resize(nb);
+    scratch.br.resize(nb);
+    scratch.touches.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) {
+        const SphereGeometry& gb = m_spheres.geometry[nearB[k]];
+        scratch.bx[k] = gb.position.x();
+        scratch.by[k] = gb.position.y();
+        scratch.bz[k] = gb.position.z();
+        scratch.br[k] = gb.radius + margin;
+    }
+    const Real *bx = scratch.bx.data(), *by = scratch.by.data(), *bz = scratch.bz.data(),
+               *br = scratch.br.data();
+    std::uint8_t* touches = scratch.touches.data();
     for (SphereId a : nearA) {
         const SphereGeometry& ga = m_spheres.geometry[a];
-        for (SphereId b : nearB) {
-            const SphereGeometry& gb = m_spheres.geometry[b];
-            const Real reach = ga.radius + gb.radius + margin;
-            if ((ga.position - gb.position).squaredNorm() < reach * reach)
-                out.push_back(pairKey(a, b)); // a < b: bodies i < j own ranges in order
+        const Real ax = ga.position.x(), ay = ga.position.y(), az = ga.position.z();
+        bool any = false;
+#pragma omp simd reduction(|| : any)
+        for (std::size_t k = 0; k < nb; ++k) {
+            const Real dx = ax - bx[k], dy = ay - by[k], dz = az - bz[k];
+            const Real reach = ga.radius + br[k];
+            const bool close = dx * dx + dy * dy + dz * dz < reach * reach;
+            touches[k] = close;
+            any = any || close;
         }
+        if (!any) continue;
+        for (std::size_t k = 0; k < nb; ++k)
+            if (touches[k]) out.push_back(pairKey(a, nearB[k])); // a < b: bodies i < j in order
     }
 }
 
@@ -144,9 +174,13 @@ void Simulation::buildContacts() {
         std::vector<std::uint64_t>& mine = found[omp_get_thread_num()];
         MemberScratch scratch;
         const std::int32_t nb = std::int32_t(nBodies);
-#pragma omp for schedule(dynamic, 256)
-        for (std::int32_t chunk = 0; chunk < nb; chunk += 256) {
-            m_grid.forEachPair(chunk, std::min(chunk + 256, nb),
+        // One chunk of bodies at a time: body i owns its pairs with every j > i, so the work
+        // falls with i, and the chunks must be small for the threads to share it evenly. (The
+        // schedule's chunk counts loop turns: with `dynamic, 256` over turns of 256 bodies,
+        // one thread took every turn of the paper's sample.)
+#pragma omp for schedule(dynamic, 1)
+        for (std::int32_t chunk = 0; chunk < nb; chunk += kBodiesPerBuildChunk) {
+            m_grid.forEachPair(chunk, std::min(chunk + kBodiesPerBuildChunk, nb),
                                [&](std::int32_t i, std::int32_t j) {
                                    appendMemberPairs(i, j, skin, scratch, mine);
                                });

@@ -226,9 +226,13 @@ private:
     /// (the walls' travel since their search); the other bodies' kept.
     void rebuildFastBodyWallCandidates(std::span<const std::int32_t> fastBodies,
                                        std::span<const std::uint8_t> isFast, Real walls);
-    /// Scratch of appendMemberPairs: the members of each body near the other.
+    /// Scratch of appendMemberPairs: the members of each body near the other, and those of
+    /// the second body as plain arrays of centre and radius with a flag per member, for the
+    /// vectorised pair test.
     struct MemberScratch {
         std::vector<SphereId> nearA, nearB;
+        std::vector<Real> bx, by, bz, br;
+        std::vector<std::uint8_t> touches;
     };
     /// Appends the keys of the member pairs of bodies i < j closer than `margin` (their
     /// bounding spheres, grown by it, must overlap). Members must be placed.

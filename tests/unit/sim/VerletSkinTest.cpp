@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace abrade {
@@ -57,6 +58,48 @@ TEST(VerletSkin, ABuildComesWhenTheTwoLargestMovesSumToTheSkin) {
     EXPECT_GE(two.full, 19);
     EXPECT_LE(two.full, 20);
     EXPECT_EQ(one.partial + two.partial, 0);
+}
+
+// 80 clumps of seven members (radii 2–5 mm) at random places and orientations in a 12 cm box,
+// against a 2 mm skin: the build's list must hold exactly the member pairs of different
+// clumps whose surfaces are closer than the skin, counted here over every pair of spheres.
+// Two threads share the build's 80 bodies in turns of 32 (BuildStage.cpp).
+TEST(VerletSkin, AFullBuildOfClumpsListsExactlyTheMemberPairsWithinTheSkin) {
+    for (const int threads : {1, 2}) {
+        SimulationSettings settings = fixedSkinAndStep(2e-3, 1e-7);
+        settings.threads = threads;
+        Simulation sim(settings);
+        const MaterialId m = sim.addMaterial(granite());
+        std::mt19937_64 random(20261224);
+        std::uniform_real_distribution<Real> unit(0, 1);
+        for (int i = 0; i < 80; ++i) {
+            BodyDescription d;
+            d.members = {{Vec3::Zero(), 2e-3 + 3e-3 * unit(random)}};
+            for (int k = 0; k < 3; ++k) {
+                d.members.push_back({6e-3 * Vec3::Unit(k), 2e-3 + 3e-3 * unit(random)});
+                d.members.push_back({-6e-3 * Vec3::Unit(k), 2e-3 + 3e-3 * unit(random)});
+            }
+            d.mass = 1e-3;
+            d.principalInertia = Vec3::Constant(1e-8);
+            d.position = 0.12 * Vec3(unit(random), unit(random), unit(random));
+            d.orientation =
+                Quat(unit(random), unit(random), unit(random), unit(random)).normalized();
+            d.material = m;
+            sim.addBody(d);
+        }
+        sim.timeStep(); // prepares: the first, full build, with nothing moved yet
+        const SphereStore& spheres = sim.spheres();
+        std::vector<std::uint64_t> expected;
+        for (SphereId a = 0; a < SphereId(spheres.size()); ++a)
+            for (SphereId b = a + 1; b < SphereId(spheres.size()); ++b) {
+                if (spheres.body[a] == spheres.body[b]) continue;
+                const SphereGeometry &ga = spheres.geometry[a], &gb = spheres.geometry[b];
+                const Real gap = (ga.position - gb.position).norm() - ga.radius - gb.radius;
+                if (gap < 2e-3) expected.push_back(pairKey(a, b));
+            }
+        ASSERT_GT(expected.size(), 100u) << "the scene must give the test something to find";
+        EXPECT_EQ(sim.sphereContacts().keys, expected) << threads << " threads";
+    }
 }
 
 // A fixed two-member clump and a fixed lone sphere 2 mm beyond member 1, against a 1 mm skin:
