@@ -39,12 +39,19 @@ struct PairArrays {
     Real dt;
 };
 
-// What a block of pairs hands to the scatter: force on B, n × F and the two arms.
+// What a block of pairs hands to the scatter (force on B, n × F and the two arms), and the
+// block-local arrays the law stages its history and pair constants in, so that its
+// vectorised loop reads and writes only contiguous lanes and gathered sphere data. One
+// struct, so that their placement relative to each other is this one and not whatever the
+// compiler's stack layout makes of the rest of the translation unit: B1d has run 20% slower
+// with the same code and another placement of separate arrays (docs/performance.md).
 struct BlockLoads {
     alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
     alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
     alignas(64) Real armA[kBlock], armB[kBlock];
     alignas(64) Real touching[kBlock]; // 1 or 0
+    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
+    alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
 };
 
 // The law over pairs [start, start + count): plain numbers throughout (no Eigen) and
@@ -63,10 +70,13 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
     Real* __restrict H = arrays.history;
     Real* __restrict O = arrays.output;
     const Real dt = arrays.dt;
-    // History and pair constants are staged in block-local arrays first, so that the
-    // vectorised loop reads and writes only contiguous lanes and gathered sphere data.
-    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
-    alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
+    // History and pair constants are staged in the block's arrays first.
+    auto& hist = out.hist;
+    auto& fresh = out.fresh;
+    auto& outs = out.outs;
+    Real* __restrict eStar = out.eStar;
+    Real* __restrict gStar = out.gStar;
+    Real* __restrict friction = out.friction;
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
         for (int c = 0; c < 5; ++c)
