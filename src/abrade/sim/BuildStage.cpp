@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace abrade {
 
@@ -17,16 +18,55 @@ namespace {
 // 250 for B1d's 8000 spheres; few enough that taking one costs nothing beside its work.
 constexpr std::int32_t kBodiesPerBuildChunk = 32;
 
-// Member spheres of body i that can reach the bounding sphere (c, r) of another body.
-void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count, const Vec3& c,
-                 Real reach, std::vector<SphereId>& out) {
+// Where a body's members all lie: within its bounding sphere, and within the box of half
+// extents `half` about its centroid in its own frame, which `toFrame` turns world offsets into.
+struct MemberBounds {
+    Vec3 centre;
+    Real radius;
+    Mat3 toFrame;
+    Vec3 half;
+};
+
+// Roundoff allowed for in a member's offset turned into another body's frame, m: its
+// coordinates (≲ 1 m) carry about 1e-16 of themselves.
+constexpr Real kBoxRoundoff = 1e-12;
+
+// Member spheres [first, first + count) that can come within `margin` of a member of the body
+// that `other` bounds: within radius + margin of its bounding sphere and of its box. The box is
+// the tighter bound for an elongated stone, whose bounding sphere holds much empty space.
+void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
+                 const MemberBounds& other, Real margin, std::vector<SphereId>& out) {
     out.clear();
+    const Real reach = other.radius + margin;
     for (SphereId s = first; s < first + count; ++s) {
         const SphereGeometry& g = spheres.geometry[s];
         const Real r = g.radius + reach;
+        const Vec3 offset = g.position - other.centre;
         // A member of radius 0 (merged into its parent by wear) takes part in no contact.
-        if (g.radius > 0 && (g.position - c).squaredNorm() < r * r) out.push_back(s);
+        if (!(g.radius > 0 && offset.squaredNorm() < r * r)) continue;
+        const Vec3 inFrame = (other.toFrame * offset).cwiseAbs();
+        const Real grow = g.radius + margin + kBoxRoundoff;
+        if ((inFrame.array() < other.half.array() + grow).all()) out.push_back(s);
     }
+}
+
+// Keeps the members of `kept` that can come within `margin` of a member of `others`: those
+// within their radius + margin of the world box that holds the spheres of `others`. Applied
+// both ways after membersNear, it leaves mostly the members where the two stones meet.
+void keepNearMembersOf(const SphereStore& spheres, const std::vector<SphereId>& others, Real margin,
+                       std::vector<SphereId>& kept) {
+    Vec3 low = Vec3::Constant(std::numeric_limits<Real>::infinity()), high = -low;
+    for (const SphereId s : others) {
+        const SphereGeometry& g = spheres.geometry[s];
+        low = low.cwiseMin((g.position.array() - g.radius).matrix());
+        high = high.cwiseMax((g.position.array() + g.radius).matrix());
+    }
+    std::erase_if(kept, [&](SphereId s) {
+        const SphereGeometry& g = spheres.geometry[s];
+        const Real grow = g.radius + margin + kBoxRoundoff;
+        return !((g.position.array() > low.array() - grow).all() &&
+                 (g.position.array() < high.array() + grow).all());
+    });
 }
 
 } // namespace
@@ -83,10 +123,17 @@ void Simulation::appendMemberPairs(std::int32_t i, std::int32_t j, Real margin,
     }
     std::vector<SphereId>& nearA = scratch.nearA;
     std::vector<SphereId>& nearB = scratch.nearB;
-    membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i], m_bodies.position[j],
-                m_bodies.boundingRadius[j] + margin, nearA);
-    membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j], m_bodies.position[i],
-                m_bodies.boundingRadius[i] + margin, nearB);
+    auto boundsOf = [&](std::int32_t b) {
+        return MemberBounds{m_bodies.position[b], m_bodies.boundingRadius[b],
+                            m_bodies.orientation[b].toRotationMatrix().transpose(),
+                            m_memberBoxes[std::size_t(b)]};
+    };
+    membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i], boundsOf(j), margin,
+                nearA);
+    membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j], boundsOf(i), margin,
+                nearB);
+    keepNearMembersOf(m_spheres, nearA, margin, nearB);
+    keepNearMembersOf(m_spheres, nearB, margin, nearA);
     // Every member of one near every member of the other: most of a build's time. The test
     // runs over plain arrays of the second body's members, vectorised, and only the pairs
     // that pass it are appended.
@@ -158,8 +205,22 @@ void Simulation::keepFrictionalWork(std::uint64_t key, const ShearHistory& histo
     m_droppedWork[std::size_t(keySecond(key))] += 0.5 * history.frictionalWork;
 }
 
+void Simulation::measureMemberBoxes() {
+    m_memberBoxes.assign(m_bodies.size(), Vec3::Zero());
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+        const SphereId first = m_bodies.firstSphere[b];
+        for (SphereId s = first; s < first + m_bodies.sphereCount[b]; ++s) {
+            const Real r = m_spheres.geometry[std::size_t(s)].radius;
+            if (r == 0) continue; // merged by wear
+            m_memberBoxes[b] = m_memberBoxes[b].cwiseMax(
+                (m_spheres.localPosition[std::size_t(s)].cwiseAbs().array() + r).matrix());
+        }
+    }
+}
+
 void Simulation::buildContacts() {
     placeAllMembers();
+    measureMemberBoxes();
     const Real skin = m_settings.skin;
     const std::size_t nBodies = m_bodies.size();
     m_boundCentres = m_bodies.position;

@@ -72,7 +72,10 @@ bool Simulation::rebuildPartly(Real walls) {
     for (std::int32_t i : fastBodies)
         moved[std::size_t(i)] = 0;
     placeAllMembers();
-    if (!fastBodies.empty()) rebuildFastBodyPairs(fastBodies, isFast, moved);
+    if (!fastBodies.empty()) {
+        measureMemberBoxes();
+        rebuildFastBodyPairs(fastBodies, isFast, moved);
+    }
     if (!keepWalls)
         rebuildWallContacts(moved);
     else // with fast bodies: the choice above keeps the walls' lists only for them

@@ -234,8 +234,12 @@ private:
         std::vector<Real> bx, by, bz, br;
         std::vector<std::uint8_t> touches;
     };
+    /// Measures m_memberBoxes from the members' body-frame positions and radii: before every
+    /// search, as wear may have reshaped a body since the last.
+    void measureMemberBoxes();
     /// Appends the keys of the member pairs of bodies i < j closer than `margin` (their
-    /// bounding spheres, grown by it, must overlap). Members must be placed.
+    /// bounding spheres, grown by it, must overlap). Members must be placed and
+    /// m_memberBoxes measured.
     void appendMemberPairs(std::int32_t i, std::int32_t j, Real margin, MemberScratch& scratch,
                            std::vector<std::uint64_t>& out) const;
     /// Appends the (sphere, plane) keys of body i's members closer than `margin` to a plane.
@@ -315,6 +319,9 @@ private:
     bool m_spheresStale = false;    ///< members that are not contact members lag their bodies
     MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere
     BodyGrid m_grid;
+    /// Per body: half extents of the box about its centroid, in its frame, that holds its
+    /// members (measureMemberBoxes); the member-pair search's second bound.
+    std::vector<Vec3> m_memberBoxes;
     std::vector<Vec3> m_boundCentres; ///< scratch for the grid
     std::vector<Real> m_boundRadii;
 
