@@ -220,13 +220,14 @@ TEST(TriaxialExperimentLoader, TheQuasiStaticExperimentMakesThePapersStates) {
                    &IsotropicStageConfig::pressure, &IsotropicStageConfig::stressTolerance,
                    &IsotropicStageConfig::restRatio, &IsotropicStageConfig::maxTime);
     EXPECT_EQ(slow.wear.coefficients, std::vector<Real>{0.0});
-    ASSERT_EQ(slow.tests.size(), 12u);
+    ASSERT_EQ(slow.tests.size(), 13u);
     for (const ShearTestConfig& test : slow.tests) {
         const ShearTestConfig& matrix = paper.tests[test.fromStage]; // p30, p60, p120
         // A repeat differs in its rates alone, by a few 1e-6 of them.
         const Real change = test.name.ends_with("-r2")   ? 1e-6
                             : test.name.ends_with("-r3") ? -1e-6
                             : test.name.ends_with("-r4") ? 2e-6
+                            : test.name.ends_with("-r5") ? -2e-6
                                                          : 0;
         EXPECT_NEAR(test.axialStrainRate / 0.04 - 1, change, 1e-12) << test.name;
         EXPECT_NEAR(test.deviatorRate / (matrix.deviatorRate * 0.04 / matrix.axialStrainRate) - 1,
