@@ -235,10 +235,9 @@ void Simulation::buildContacts() {
         std::vector<std::uint64_t>& mine = found[omp_get_thread_num()];
         MemberScratch scratch;
         const std::int32_t nb = std::int32_t(nBodies);
-        // One chunk of bodies at a time: body i owns its pairs with every j > i, so the work
-        // falls with i, and the chunks must be small for the threads to share it evenly. (The
-        // schedule's chunk counts loop turns: with `dynamic, 256` over turns of 256 bodies,
-        // one thread took every turn of the paper's sample.)
+        // One turn of kBodiesPerBuildChunk bodies at a time (the schedule's chunk counts loop
+        // turns, not bodies): body i owns its pairs with every j > i, so the work falls with i,
+        // and the turns must be small for the threads to share it evenly.
 #pragma omp for schedule(dynamic, 1)
         for (std::int32_t chunk = 0; chunk < nb; chunk += kBodiesPerBuildChunk) {
             m_grid.forEachPair(chunk, std::min(chunk + kBodiesPerBuildChunk, nb),

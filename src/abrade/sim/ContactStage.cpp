@@ -39,13 +39,13 @@ struct PairArrays {
     Real dt;
 };
 
-// What a block of pairs hands to the scatter (force on B, n × F and the two arms), and the
-// block-local arrays the law stages its history and pair constants in, so that its
-// vectorised loop reads and writes only contiguous lanes and gathered sphere data. One
-// struct, so that their placement relative to each other is this one and not whatever the
-// compiler's stack layout makes of the rest of the translation unit: B1d has run 20% slower
-// with the same code and another placement of separate arrays (docs/performance.md).
-struct BlockLoads {
+// One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
+// the block-local arrays the law stages its history and pair constants in, so that its vectorised
+// loop reads and writes only contiguous lanes and gathered sphere data. One struct, so that their
+// placement relative to each other is this one and not whatever the compiler's stack layout makes
+// of the rest of the translation unit: B1d has run 20% slower with the same code and another
+// placement of separate arrays (docs/performance.md).
+struct PairBlock {
     alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
     alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
     alignas(64) Real armA[kBlock], armB[kBlock];
@@ -59,7 +59,7 @@ struct BlockLoads {
 // of one material, arrays.uniformPair set) the pair constants are loop invariants, neither
 // looked up nor staged per pair.
 template <bool Uniform>
-void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, BlockLoads& out) {
+void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairBlock& block) {
     const std::int32_t* __restrict first = arrays.first;
     const std::int32_t* __restrict second = arrays.second;
     const Real* __restrict G = arrays.geometry;
@@ -71,12 +71,12 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
     Real* __restrict O = arrays.output;
     const Real dt = arrays.dt;
     // History and pair constants are staged in the block's arrays first.
-    auto& hist = out.hist;
-    auto& fresh = out.fresh;
-    auto& outs = out.outs;
-    Real* __restrict eStar = out.eStar;
-    Real* __restrict gStar = out.gStar;
-    Real* __restrict friction = out.friction;
+    auto& hist = block.hist;
+    auto& fresh = block.fresh;
+    auto& outs = block.outs;
+    Real* __restrict eStar = block.eStar;
+    Real* __restrict gStar = block.gStar;
+    Real* __restrict friction = block.friction;
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
         for (int c = 0; c < 5; ++c)
@@ -131,12 +131,12 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, Block
         outs[0][i] = keep * fn, outs[1][i] = keep * sliding, outs[2][i] = overlap;
         fxk *= keep, fyk *= keep, fzk *= keep;
         // Both contact arms lie along n, so each torque is −arm · (n × F).
-        out.fx[i] = fxk, out.fy[i] = fyk, out.fz[i] = fzk;
-        out.tx[i] = ny * fzk - nz * fyk;
-        out.ty[i] = nz * fxk - nx * fzk;
-        out.tz[i] = nx * fyk - ny * fxk;
-        out.armA[i] = armA, out.armB[i] = armB;
-        out.touching[i] = keep;
+        block.fx[i] = fxk, block.fy[i] = fyk, block.fz[i] = fzk;
+        block.tx[i] = ny * fzk - nz * fyk;
+        block.ty[i] = nz * fxk - nx * fzk;
+        block.tz[i] = nx * fyk - ny * fxk;
+        block.armA[i] = armA, block.armB[i] = armB;
+        block.touching[i] = keep;
     }
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
@@ -175,26 +175,26 @@ void Simulation::computeContactForces() {
         m_settings.threads, partitions,
         [&](std::int64_t p) {
             Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
-            BlockLoads loads;
+            PairBlock block;
             const std::int64_t end = m_partitions.endPair(p);
             // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
             // vectorises), then the forces of the touching pairs are scattered in order.
             for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
                 const int count = int(std::min<std::int64_t>(kBlock, end - start));
                 if (arrays.uniformPair)
-                    lawOverBlock<true>(arrays, start, count, loads);
+                    lawOverBlock<true>(arrays, start, count, block);
                 else
-                    lawOverBlock<false>(arrays, start, count, loads);
+                    lawOverBlock<false>(arrays, start, count, block);
                 for (int i = 0; i < count; ++i) {
-                    if (loads.touching[i] == 0) continue;
-                    const Vec3 f(loads.fx[i], loads.fy[i], loads.fz[i]);
-                    const Vec3 nf(loads.tx[i], loads.ty[i], loads.tz[i]);
+                    if (block.touching[i] == 0) continue;
+                    const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
+                    const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
                     Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
                     Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
                     accA.force -= f;
-                    accA.torque -= loads.armA[i] * nf;
+                    accA.torque -= block.armA[i] * nf;
                     accB.force += f;
-                    accB.torque -= loads.armB[i] * nf;
+                    accB.torque -= block.armB[i] * nf;
                 }
             }
         },
