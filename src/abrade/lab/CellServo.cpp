@@ -28,20 +28,31 @@ MembraneServo::MembraneServo(const TriaxialCell& cell, const ServoSettings& sett
 void MembraneServo::updateGeometry(const Simulation& sim) {
     const auto x = sim.meshVertices(m_cell.membrane);
     const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
-    m_areaVectors.assign(x.size(), Vec3::Zero());
-    for (const auto& t : wall.mesh.triangles) {
+    const int threads = sim.settings().threads;
+    const std::int64_t nVertices = std::int64_t(x.size());
+    // Every pass runs on the step's threads (serial, this was a tenth of a two-thread step),
+    // and every sum is taken in the same order for any number of threads.
+    const std::size_t nTriangles = wall.mesh.triangles.size();
+    m_facetThirds.resize(nTriangles);
+    parallelFor(threads, std::int64_t(nTriangles), [&](std::int64_t t) {
         // cylinderMesh orients its triangles with the right-hand normal outward.
-        const Vec3 third = (x[t[1]] - x[t[0]]).cross(x[t[2]] - x[t[0]]) / 6;
-        for (const std::int32_t v : t)
-            m_areaVectors[std::size_t(v)] += third;
-    }
+        const auto& tri = wall.mesh.triangles[std::size_t(t)];
+        m_facetThirds[std::size_t(t)] = (x[tri[1]] - x[tri[0]]).cross(x[tri[2]] - x[tri[0]]) / 6;
+    });
+    m_areaVectors.resize(x.size());
     m_normals.resize(x.size());
-    for (std::size_t v = 0; v < x.size(); ++v)
-        m_normals[v] = m_areaVectors[v].normalized();
+    parallelFor(threads, nVertices, [&](std::int64_t v) {
+        // Gathered in ascending triangle order (MeshTopology::vertexTriangles).
+        Vec3 area = Vec3::Zero();
+        for (const std::int32_t t : wall.topology.vertexTriangles(std::int32_t(v)))
+            area += m_facetThirds[std::size_t(t)];
+        m_areaVectors[std::size_t(v)] = area;
+        m_normals[std::size_t(v)] = area.normalized();
+    });
     // Each vertex's stiffness k_v = Σ w² k_n and the normal speed u_v of the particle surface
-    // at its contacts, weighted alike, in two passes: each contact's shares on the step's
-    // threads (the costly part, whose reads of the contacts and their bodies miss the
-    // cache), then the sums in group order, so they do not depend on the number of threads.
+    // at its contacts, weighted alike, in two passes: each contact's shares (the costly part,
+    // whose reads of the contacts and their bodies miss the cache), then the sums in group
+    // order.
     const MeshContactList& contacts = sim.meshContacts();
     const std::int32_t groups = contacts.groupCount();
     m_firstShare.resize(std::size_t(groups) + 1);
@@ -54,7 +65,7 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     m_shares.resize(m_firstShare.back());
     const BodyStore& bodies = sim.bodies();
     const std::span<const BodyId> bodyOf = sim.sphereBodies();
-    parallelFor(sim.settings().threads, groups, [&](std::int64_t g) {
+    parallelFor(threads, groups, [&](std::int64_t g) {
         if (contacts.mesh(std::int32_t(g)) != m_cell.membrane) return;
         const BodyId b = bodyOf[std::size_t(contacts.sphere(std::int32_t(g)))];
         ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
@@ -74,16 +85,29 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
             ++share;
         }
     });
-    m_stiffness.assign(x.size(), 0);
-    m_followSpeed.assign(x.size(), 0);
-    for (const ContactShares& share : m_shares)
-        for (std::size_t corner = 0; corner < 3; ++corner) {
-            const std::size_t v = std::size_t(share.vertex[corner]);
-            m_stiffness[v] += share.stiffness[corner];
-            m_followSpeed[v] += share.speed[corner];
-        }
-    for (std::size_t v = 0; v < x.size(); ++v)
-        if (m_stiffness[v] > 0) m_followSpeed[v] /= m_stiffness[v];
+    m_stiffness.resize(x.size());
+    m_followSpeed.resize(x.size());
+    // One range of vertices per thread; each thread reads every share and adds only to its
+    // own vertices, so each vertex's sum is in share order whatever the number of threads.
+    parallelFor(
+        threads, threads,
+        [&](std::int64_t part) {
+            const std::int32_t lo = std::int32_t(nVertices * part / threads);
+            const std::int32_t hi = std::int32_t(nVertices * (part + 1) / threads);
+            std::fill(m_stiffness.begin() + lo, m_stiffness.begin() + hi, 0);
+            std::fill(m_followSpeed.begin() + lo, m_followSpeed.begin() + hi, 0);
+            for (const ContactShares& share : m_shares)
+                for (std::size_t corner = 0; corner < 3; ++corner) {
+                    const std::int32_t v = share.vertex[corner];
+                    if (v < lo || v >= hi) continue;
+                    m_stiffness[std::size_t(v)] += share.stiffness[corner];
+                    m_followSpeed[std::size_t(v)] += share.speed[corner];
+                }
+            for (std::int32_t v = lo; v < hi; ++v)
+                if (m_stiffness[std::size_t(v)] > 0)
+                    m_followSpeed[std::size_t(v)] /= m_stiffness[std::size_t(v)];
+        },
+        /*serialBelow=*/2);
 }
 
 std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
@@ -96,8 +120,10 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
     m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
-    const auto [first, end] = servoedVertices();
-    for (std::size_t v = first; v < end; ++v) {
+    const auto servoed = servoedVertices();
+    const std::size_t first = servoed.first, end = servoed.second;
+    parallelFor(sim.settings().threads, std::int64_t(end - first), [&](std::int64_t i) {
+        const std::size_t v = first + std::size_t(i);
         const Vec3& n = m_normals[v];
         const Real area = m_areaVectors[v].norm();
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
@@ -113,7 +139,7 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
                                           -m_settings.membraneContactSpeed)
                                : -m_settings.membraneWrapSpeed;
         m_velocities[v] = speed * n;
-    }
+    });
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring
     // 0 is [0, first), ring `rows` is [end, end + first).
     for (std::size_t k = 0; k < first; ++k) {

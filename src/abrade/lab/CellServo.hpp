@@ -89,6 +89,7 @@ private:
 
     TriaxialCell m_cell;
     ServoSettings m_settings;
+    std::vector<Vec3> m_facetThirds; ///< a third of each facet's outward area vector
     std::vector<Vec3> m_areaVectors; ///< Σ of a third of the adjacent facets' outward area vectors
     std::vector<Vec3> m_normals;     ///< the area vectors, normalised
     /// What one membrane contact gives its triangle's corners: w² k_n and w² k_n times the
