@@ -220,7 +220,7 @@ TEST(TriaxialExperimentLoader, TheQuasiStaticExperimentMakesThePapersStates) {
                    &IsotropicStageConfig::pressure, &IsotropicStageConfig::stressTolerance,
                    &IsotropicStageConfig::restRatio, &IsotropicStageConfig::maxTime);
     EXPECT_EQ(slow.wear.coefficients, std::vector<Real>{0.0});
-    ASSERT_EQ(slow.tests.size(), 14u);
+    ASSERT_EQ(slow.tests.size(), 15u);
     for (const ShearTestConfig& test : slow.tests) {
         const ShearTestConfig& matrix = paper.tests[test.fromStage]; // p30, p60, p120
         // A repeat differs in its rates alone, by a few 1e-6 of them.
