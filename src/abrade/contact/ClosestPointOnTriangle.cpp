@@ -34,12 +34,15 @@ inline SegmentPoint closestOnSegment(const Vec3& p, const Vec3& start, const Vec
 
 TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
                                             const Vec3& c) {
+    return closestPointOnTriangle(p, a, b, c, triangleShape(a, b, c));
+}
+
+TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                            const Vec3& c, const TriangleShape& shape) {
     const std::array<const Vec3*, 3> corner{&a, &b, &c};
-    const Vec3 n = triangleCross(a, b, c);
+    const Vec3& n = shape.cross;
     const Real nn = n.squaredNorm();
-    const Real lab = (b - a).squaredNorm();
-    const Real lbc = (c - b).squaredNorm();
-    const Real lca = (a - c).squaredNorm();
+    const Real lab = shape.lab, lbc = shape.lbc, lca = shape.lca;
     const Real longest = std::max({lab, lbc, lca});
     // Product of the two shortest squared edges: nn / that is sin² of the largest angle.
     const Real shortPair = longest > 0 ? lab * lbc * lca / longest : 0;

@@ -2,6 +2,7 @@
 /// Closest point of a triangle to a point, with the Voronoi region it lies in.
 
 #include "abrade/core/Types.hpp"
+#include "abrade/shape/TriangleMesh.hpp"
 
 #include <cstdint>
 
@@ -51,5 +52,10 @@ struct TriangleClosestPoint {
 /// h = 1e-8 size. Edge and vertex results are good to ε X. See docs/sphere-mesh-contact.md.
 TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
                                             const Vec3& c);
+
+/// The same, given triangleShape(a, b, c), which a caller that has measured the triangle
+/// already passes on instead of measuring it again (the same result, bit for bit).
+TriangleClosestPoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b,
+                                            const Vec3& c, const TriangleShape& shape);
 
 } // namespace abrade

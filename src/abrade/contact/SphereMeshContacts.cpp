@@ -89,7 +89,13 @@ bool preferred(const MeshContact& x, const MeshContact& y) {
 
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
                                const Vec3& c) {
-    const Vec3 n = triangleCross(a, b, c), offset = centre - a;
+    return sphereBeyondTrianglePlane(centre, radius, a, triangleShape(a, b, c));
+}
+
+bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
+                               const TriangleShape& shape) {
+    const Vec3& n = shape.cross;
+    const Vec3 offset = centre - a;
     const Real n2 = n.squaredNorm();
     const Real height = n.dot(offset);
     const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
@@ -97,8 +103,7 @@ bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, c
     // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
     // is at least |n| / (longest edge)², so its plane is not trusted. (Asked only of a plane
     // that would reject the sphere: two thirds of the membrane's candidates cross theirs.)
-    const Real longest2 =
-        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    const Real longest2 = std::max({shape.lab, shape.lbc, shape.lca});
     return !(n2 < 1e-8 * longest2 * longest2);
 }
 
@@ -114,9 +119,11 @@ void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, 
         const Vec3& a = vertexOf(mesh, tri[0]);
         const Vec3& b = vertexOf(mesh, tri[1]);
         const Vec3& c = vertexOf(mesh, tri[2]);
+        // Measured once for the plane test, the closest point and the face normal.
+        const TriangleShape shape = triangleShape(a, b, c);
         // Most candidates of a step lie within the skin but touch nothing.
-        if (sphereBeyondTrianglePlane(centre, radius, a, b, c)) continue;
-        const TriangleClosestPoint closest = closestPointOnTriangle(centre, a, b, c);
+        if (sphereBeyondTrianglePlane(centre, radius, a, shape)) continue;
+        const TriangleClosestPoint closest = closestPointOnTriangle(centre, a, b, c, shape);
         const Vec3 gap = centre - closest.point;
         const Real dist2 = gap.squaredNorm();
         if (!(dist2 < radius2)) continue;
@@ -128,7 +135,7 @@ void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, 
         if (closest.region == TriangleRegion::Face) {
             // The face normal itself, not the roundoff-tilted gap direction: on a flat patch
             // every face contact then has the same normal to the last bit of the normal.
-            const Vec3 n = triangleCross(a, b, c).normalized();
+            const Vec3 n = shape.cross.normalized();
             const Real height = n.dot(centre - a);
             contact.normal = height < 0 ? Vec3(-n) : n;
             contact.overlap = radius - std::abs(height);
@@ -137,7 +144,7 @@ void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, 
         } else {
             const Real dist = std::sqrt(dist2);
             // A centre exactly on the surface has no direction to it: take the face normal.
-            const Vec3 d = dist > 0 ? Vec3(gap / dist) : triangleCross(a, b, c).normalized();
+            const Vec3 d = dist > 0 ? Vec3(gap / dist) : shape.cross.normalized();
             const int k = regionIndex(closest.region);
             if (isEdgeRegion(closest.region)) {
                 const std::int32_t e = topology.triangleEdges(t)[static_cast<std::size_t>(k)];

@@ -59,6 +59,10 @@ struct MeshContact {
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
                                const Vec3& c);
 
+/// The same for the triangle with corner a and triangleShape `shape` (bit for bit).
+bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
+                               const TriangleShape& shape);
+
 /// Appends to `out` the contacts of one sphere (centre m, radius m) with one mesh, looking only
 /// at `candidateTriangles`, which must include every triangle closer to the centre than
 /// `radius` (a superset is fine, repeats too). `topology` must have been built from `mesh`'s

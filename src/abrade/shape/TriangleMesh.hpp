@@ -21,22 +21,36 @@ struct TriangleMesh {
     std::vector<std::array<std::int32_t, 3>> triangles;
 };
 
-/// (b − a) × (c − a) of the triangle (a, b, c), m²: the right-hand normal times twice the
-/// area. It is evaluated as the cross product of the two shortest edges, whose angle is the
+/// What the narrow phase measures of a triangle (a, b, c) once per candidate and its tests
+/// share (triangleShape): the squared edges and triangleCross.
+struct TriangleShape {
+    Real lab, lbc, lca; ///< |b − a|², |c − b|², |a − c|², m²
+    Vec3 cross;         ///< triangleCross(a, b, c), m²
+};
+
+/// The edges of (a, b, c) and (b − a) × (c − a), the right-hand normal times twice the area.
+/// The cross product is evaluated as that of the two shortest edges, whose angle is the
 /// largest of the triangle (at least 60°), so a needle-shaped triangle keeps an accurate
 /// normal. Inline: the narrow phase calls it for every candidate triangle.
-inline Vec3 triangleCross(const Vec3& a, const Vec3& b, const Vec3& c) {
+inline TriangleShape triangleShape(const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 ab = b - a;
     const Vec3 bc = c - b;
     const Vec3 ca = a - c;
-    const Real lab = ab.squaredNorm();
-    const Real lbc = bc.squaredNorm();
-    const Real lca = ca.squaredNorm();
+    TriangleShape shape{ab.squaredNorm(), bc.squaredNorm(), ca.squaredNorm(), Vec3::Zero()};
     // Every cyclic pair gives the same exact vector: ab × bc = bc × ca = ca × ab
     // = (b − a) × (c − a). Leaving out the longest edge keeps the best-conditioned pair.
-    if (lab >= lbc && lab >= lca) return bc.cross(ca);
-    if (lbc >= lca) return ca.cross(ab);
-    return ab.cross(bc);
+    if (shape.lab >= shape.lbc && shape.lab >= shape.lca)
+        shape.cross = bc.cross(ca);
+    else if (shape.lbc >= shape.lca)
+        shape.cross = ca.cross(ab);
+    else
+        shape.cross = ab.cross(bc);
+    return shape;
+}
+
+/// (b − a) × (c − a) of the triangle (a, b, c), m² (triangleShape).
+inline Vec3 triangleCross(const Vec3& a, const Vec3& b, const Vec3& c) {
+    return triangleShape(a, b, c).cross;
 }
 
 /// Connectivity of a TriangleMesh: its unique edges, and which triangles and edges meet at

@@ -1,7 +1,7 @@
 // Loads of mesh walls: the barycentric split of contact forces onto vertices, the wall point
 // velocity interpolated from vertex velocities, and the history rule in a concave corner
-// (a new contact starts with no spring) and over a convex ridge (the spring is handed on
-// from face to edge to face).
+// (a new contact starts with no spring), over a convex ridge (the spring is handed on from
+// face to edge to face) and across the triangles of a flat patch (the load of a plane).
 
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 #include "abrade/sim/Simulation.hpp"
@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <string>
@@ -299,6 +300,50 @@ TEST(MeshWallLoads, SpringIsHandedOnOverAConvexRidge) {
     std::printf("convex ridge: %d triangle changes, max |F_n/Hertz - 1| %.1e, max ||F_s|/(mu "
                 "F_n) - 1| %.1e (lowest ratio %.15f)\n",
                 changes, worstNormal, worstSpring, lowest);
+}
+
+// A sphere pressed 10 µm into a flat patch of 1 cm cells slides at 1.04 m/s from 1 mm short of
+// a cell edge, across the edge (about step 1000) onto the next cell's triangle, with a skin of
+// 4 mm so that it reaches that triangle long before its list is built again. Across face,
+// edge and face the overlap and the sliding spring carry on, so at every step its load is
+// that of a twin on the plane z = 0, to the roundoff of the contact normal.
+TEST(MeshWallLoads, ASphereSlidingAcrossAFlatPatchFeelsThePlaneAtEveryStep) {
+    auto make = [](bool mesh) {
+        SimulationSettings settings = fixedStep();
+        settings.skin = 4e-3;
+        auto sim = std::make_unique<Simulation>(settings);
+        const MaterialId m = sim->addMaterial(kGranite);
+        const BodyId ball = sim->addSphere(Vec3(0.05 - 1e-3, 0.043, kRadius - 10e-6), kRadius, m);
+        sim->setMotion(ball, Motion::Prescribed, Vec3(1, 0.3, 0));
+        if (mesh)
+            sim->addMesh(test::flatGrid(0, 10, 0, 10, 0.01), m);
+        else
+            sim->addPlane(Vec3::Zero(), Vec3::UnitZ(), m);
+        return sim;
+    };
+    const auto onMesh = make(true), onPlane = make(false);
+    std::int32_t firstTriangle = -1;
+    int crossedAt = -1, rebuiltAt = -1;
+    for (int n = 0; n < 4500; ++n) {
+        onMesh->step();
+        onPlane->step();
+        const Vec3 f = onMesh->bodies().contactForce[0];
+        const Vec3 expected = onPlane->bodies().contactForce[0];
+        ASSERT_GT(expected.z(), 0) << "step " << n;
+        ASSERT_LT((f - expected).norm(), 1e-9 * expected.norm()) << "step " << n;
+        const MeshContactList& groups = onMesh->meshContacts();
+        ASSERT_EQ(groups.contactCount(), 1u) << "step " << n;
+        for (std::int32_t g = 0; g < groups.groupCount(); ++g)
+            for (const MeshWallContact& c : groups.contacts(g)) {
+                if (firstTriangle < 0) firstTriangle = c.triangle;
+                if (crossedAt < 0 && c.triangle != firstTriangle) crossedAt = n;
+            }
+        // The sphere alone moves: its list is rebuilt partly (docs/engine.md).
+        if (rebuiltAt < 0 && onMesh->buildCount() + onMesh->partialBuildCount() > 1) rebuiltAt = n;
+    }
+    // It crossed onto another triangle, and did so before the lists were built again.
+    EXPECT_GT(crossedAt, 900);
+    EXPECT_GT(rebuiltAt, crossedAt);
 }
 
 } // namespace mesh_wall_loads_test
