@@ -7,14 +7,19 @@ namespace abrade {
 
 void matchContactHistory(std::span<const MeshWallContact> previous,
                          std::span<const MeshContact> current, std::vector<std::int32_t>& source) {
-    source.assign(current.size(), -1);
-    if (previous.empty()) return;
-    // The common case, one contact before and one after, to which the rounds below reduce
-    // (callgrind: the rounds cost about 95 instructions a group, a tenth of its narrow phase).
-    if (previous.size() == 1 && current.size() == 1) {
-        if (previous[0].normal.dot(current[0].normal) >= kMeshHistoryMinCosine) source[0] = 0;
+    // The common case, one contact now and at most one before, to which the rounds below
+    // reduce (callgrind: the rounds cost about 95 instructions a group, a tenth of its narrow
+    // phase; with this path the match costs 46 on average over the membrane's groups).
+    if (current.size() == 1 && previous.size() <= 1) {
+        source.resize(1);
+        source[0] =
+            !previous.empty() && previous[0].normal.dot(current[0].normal) >= kMeshHistoryMinCosine
+                ? 0
+                : -1;
         return;
     }
+    source.assign(current.size(), -1);
+    if (previous.empty()) return;
     const std::size_t pairs = std::min(previous.size(), current.size());
     // Greedy by decreasing cosine; the counts are tiny (one or two, at most a few in a
     // concave corner), so the quadratic scans cost nothing.
@@ -109,18 +114,6 @@ void MeshContactList::beginStep() {
         chunk.current.clear();
     }
     std::swap(m_end, m_previousEnd);
-}
-
-std::span<const MeshWallContact> MeshContactList::previousContacts(std::int32_t g) const {
-    const std::vector<MeshWallContact>& storage =
-        m_chunks[std::size_t(g / kGroupsPerChunk)].previous;
-    const std::int32_t begin = beginOffset(m_previousEnd, g);
-    return {storage.data() + begin, std::size_t(m_previousEnd[std::size_t(g)] - begin)};
-}
-
-void MeshContactList::closeGroup(std::int32_t g, const Accumulator& load) {
-    m_end[std::size_t(g)] = std::int32_t(m_chunks[std::size_t(g / kGroupsPerChunk)].current.size());
-    m_loads[std::size_t(g)] = load;
 }
 
 std::size_t MeshContactList::contactCount() const {

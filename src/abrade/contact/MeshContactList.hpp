@@ -119,14 +119,24 @@ public:
     /// is empty until its chunk writes it. Serial.
     void beginStep();
     /// The previous step's contacts of group g (valid between beginStep and the next one).
-    std::span<const MeshWallContact> previousContacts(std::int32_t g) const;
+    /// Inline, like the appends: the mesh contact loop asks it of every group it looks at.
+    std::span<const MeshWallContact> previousContacts(std::int32_t g) const {
+        const std::vector<MeshWallContact>& storage =
+            m_chunks[std::size_t(g / kGroupsPerChunk)].previous;
+        const std::int32_t begin = beginOffset(m_previousEnd, g);
+        return {storage.data() + begin, std::size_t(m_previousEnd[std::size_t(g)] - begin)};
+    }
     /// Appends a contact to group g. Within a chunk, groups are written in increasing order
     /// by one thread, each finished by closeGroup.
     void appendContact(std::int32_t g, const MeshWallContact& contact) {
         m_chunks[std::size_t(g / kGroupsPerChunk)].current.push_back(contact);
     }
     /// Ends group g of this step, with its total load on the sphere.
-    void closeGroup(std::int32_t g, const Accumulator& load);
+    void closeGroup(std::int32_t g, const Accumulator& load) {
+        m_end[std::size_t(g)] =
+            std::int32_t(m_chunks[std::size_t(g / kGroupsPerChunk)].current.size());
+        m_loads[std::size_t(g)] = load;
+    }
     /// Scratch of chunk c for the narrow phase (reused every step: no allocation).
     std::vector<MeshContact>& geometryScratch(std::int32_t c) {
         return m_chunks[std::size_t(c)].geometry;

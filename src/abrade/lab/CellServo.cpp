@@ -30,8 +30,8 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
     const int threads = sim.settings().threads;
     const std::int64_t nVertices = std::int64_t(x.size());
-    // Every pass runs on the step's threads (serial, this was a tenth of a two-thread step),
-    // and every sum is taken in the same order for any number of threads.
+    // The passes over facets, vertices and contacts run on the step's threads, each sum in
+    // an order that does not depend on their number.
     const std::size_t nTriangles = wall.mesh.triangles.size();
     m_facetThirds.resize(nTriangles);
     parallelFor(threads, std::int64_t(nTriangles), [&](std::int64_t t) {

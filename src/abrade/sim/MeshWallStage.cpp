@@ -168,8 +168,8 @@ void Simulation::computeMeshContactForces() {
         std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
         BodyId body = -1;
         Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
-        for (std::int32_t group = m_meshContacts.chunkBegin(chunk);
-             group < m_meshContacts.chunkEnd(chunk); ++group) {
+        const std::int32_t end = m_meshContacts.chunkEnd(chunk);
+        for (std::int32_t group = m_meshContacts.chunkBegin(chunk); group < end; ++group) {
             const SphereId s = m_meshContacts.sphere(group);
             const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
             if (m_spheres.body[std::size_t(s)] != body) {
