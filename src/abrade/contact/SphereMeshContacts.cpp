@@ -87,11 +87,6 @@ bool preferred(const MeshContact& x, const MeshContact& y) {
 
 } // namespace
 
-bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
-                               const Vec3& c) {
-    return sphereBeyondTrianglePlane(centre, radius, a, triangleShape(a, b, c));
-}
-
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
                                const TriangleShape& shape) {
     const Vec3& n = shape.cross;

@@ -49,17 +49,13 @@ struct MeshContact {
 };
 
 /// True when the sphere (centre, radius) lies farther than its radius from the plane of the
-/// triangle (a, b, c) and so cannot touch it (the distance to the plane is a lower bound of the
-/// distance to the triangle): a cross and a dot product where closestPointOnTriangle costs
-/// several of each and branches. Conservative, so that every triangle it rejects the closest
-/// point would also find out of reach: the plane distance must exceed the radius by a
-/// millionth of (radius + |centre − a|₁), far above the roundoff of the normal (triangleCross:
-/// ε over the sine of the largest angle), and a sliver (twice its area below 1e-4 of its
-/// longest edge squared) is never rejected.
-bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a, const Vec3& b,
-                               const Vec3& c);
-
-/// The same for the triangle with corner a and triangleShape `shape` (bit for bit).
+/// triangle (a, b, c) whose triangleShape is `shape`, and so cannot touch it (the distance to
+/// the plane is a lower bound of the distance to the triangle): a dot product where
+/// closestPointOnTriangle costs several and branches. Conservative, so that every triangle it
+/// rejects the closest point would also find out of reach: the plane distance must exceed the
+/// radius by a millionth of (radius + |centre − a|₁), far above the roundoff of the normal
+/// (triangleCross: ε over the sine of the largest angle), and a sliver (twice its area below
+/// 1e-4 of its longest edge squared) is never rejected.
 bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
                                const TriangleShape& shape);
 

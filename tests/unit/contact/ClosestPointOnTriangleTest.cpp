@@ -229,7 +229,8 @@ TEST(SphereBeyondTrianglePlane, RejectsOnlyTrianglesTheClosestPointFindsOutOfRea
         for (const Real relative : kRelative)
             for (const Real sign : {-1.0, 1.0}) {
                 const Real radius = planeDistance * (1 + sign * relative);
-                const bool reject = sphereBeyondTrianglePlane(centre, radius, tri.a, tri.b, tri.c);
+                const bool reject = sphereBeyondTrianglePlane(centre, radius, tri.a,
+                                                              triangleShape(tri.a, tri.b, tri.c));
                 if (reject) {
                     ++rejected;
                     EXPECT_GE((centre - cp.point).squaredNorm(), radius * radius)
