@@ -112,6 +112,7 @@ void MeshContactList::beginStep() {
     for (Chunk& chunk : m_chunks) {
         std::swap(chunk.current, chunk.previous);
         chunk.current.clear();
+        chunk.vertices = {0, -1};
     }
     std::swap(m_end, m_previousEnd);
 }

@@ -10,6 +10,7 @@
 #include "abrade/core/Types.hpp"
 #include "abrade/law/HertzMindlin.hpp"
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -137,6 +138,18 @@ public:
             std::int32_t(m_chunks[std::size_t(g / kGroupsPerChunk)].current.size());
         m_loads[std::size_t(g)] = load;
     }
+    /// Records the lowest and highest vertex id (of any mesh) among the corners of the
+    /// triangles of chunk c's contacts this step, so that a pass over the vertices in ranges
+    /// can leave out the chunks that touch none of its range. By the chunk's thread, after its
+    /// last group; a chunk without a record touches no vertex.
+    void setChunkVertices(std::int32_t c, std::int32_t lowest, std::int32_t highest) {
+        m_chunks[std::size_t(c)].vertices = {lowest, highest};
+    }
+    /// The lowest and highest vertex id of chunk c's contacts this step (setChunkVertices);
+    /// highest < lowest when it has none.
+    std::array<std::int32_t, 2> chunkVertices(std::int32_t c) const {
+        return m_chunks[std::size_t(c)].vertices;
+    }
     /// Scratch of chunk c for the narrow phase (reused every step: no allocation).
     std::vector<MeshContact>& geometryScratch(std::int32_t c) {
         return m_chunks[std::size_t(c)].geometry;
@@ -168,6 +181,7 @@ private:
         std::vector<MeshWallContact> previous; ///< the same, last step
         std::vector<MeshContact> geometry;
         std::vector<std::int32_t> source;
+        std::array<std::int32_t, 2> vertices{0, -1}; ///< setChunkVertices; none by default
     };
     std::int32_t beginOffset(const std::vector<std::int32_t>& ends, std::int32_t g) const {
         return g % kGroupsPerChunk == 0 ? 0 : ends[std::size_t(g) - 1];

@@ -65,30 +65,45 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     m_shares.resize(m_firstShare.back());
     const BodyStore& bodies = sim.bodies();
     const std::span<const BodyId> bodyOf = sim.sphereBodies();
-    parallelFor(threads, groups, [&](std::int64_t g) {
-        if (contacts.mesh(std::int32_t(g)) != m_cell.membrane) return;
-        const BodyId b = bodyOf[std::size_t(contacts.sphere(std::int32_t(g)))];
-        ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
-        for (const MeshWallContact& c : contacts.contacts(std::int32_t(g))) {
-            const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
-            const Real k = normalStiffness(c.output);
-            const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
-                               c.barycentric[2] * x[t[2]];
-            const Vec3 surface =
-                bodies.velocity[b] + bodies.angularVelocity[b].cross(point - bodies.position[b]);
-            for (std::size_t corner = 0; corner < 3; ++corner) {
-                const Real weighted = c.barycentric[corner] * c.barycentric[corner] * k;
-                share->vertex[corner] = t[corner];
-                share->stiffness[corner] = weighted;
-                share->speed[corner] = weighted * surface.dot(m_normals[std::size_t(t[corner])]);
+    // By chunk of groups, noting the lowest and highest vertex each chunk's shares reach.
+    const std::int32_t chunks = contacts.chunkCount();
+    m_chunkVertices.resize(std::size_t(chunks));
+    parallelFor(
+        threads, chunks,
+        [&](std::int64_t chunk) {
+            std::int32_t lowest = std::numeric_limits<std::int32_t>::max(), highest = -1;
+            const std::int32_t end = contacts.chunkEnd(std::int32_t(chunk));
+            for (std::int32_t g = contacts.chunkBegin(std::int32_t(chunk)); g < end; ++g) {
+                if (contacts.mesh(g) != m_cell.membrane) continue;
+                const BodyId b = bodyOf[std::size_t(contacts.sphere(g))];
+                ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
+                for (const MeshWallContact& c : contacts.contacts(g)) {
+                    const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];
+                    const Real k = normalStiffness(c.output);
+                    const Vec3 point = c.barycentric[0] * x[t[0]] + c.barycentric[1] * x[t[1]] +
+                                       c.barycentric[2] * x[t[2]];
+                    const Vec3 surface = bodies.velocity[b] + bodies.angularVelocity[b].cross(
+                                                                  point - bodies.position[b]);
+                    for (std::size_t corner = 0; corner < 3; ++corner) {
+                        const Real weighted = c.barycentric[corner] * c.barycentric[corner] * k;
+                        share->vertex[corner] = t[corner];
+                        share->stiffness[corner] = weighted;
+                        share->speed[corner] =
+                            weighted * surface.dot(m_normals[std::size_t(t[corner])]);
+                    }
+                    lowest = std::min({lowest, t[0], t[1], t[2]});
+                    highest = std::max({highest, t[0], t[1], t[2]});
+                    ++share;
+                }
             }
-            ++share;
-        }
-    });
+            m_chunkVertices[std::size_t(chunk)] = {lowest, highest};
+        },
+        /*serialBelow=*/2);
     m_stiffness.resize(x.size());
     m_followSpeed.resize(x.size());
-    // One range of vertices per thread; each thread reads every share and adds only to its
-    // own vertices, so each vertex's sum is in share order whatever the number of threads.
+    // One range of vertices per thread, from the chunks whose shares reach into it, so each
+    // vertex's sum is in share order whatever the number of threads (and a thread mostly
+    // reads the shares it wrote: chunks follow the bodies, vertices the rows).
     parallelFor(
         threads, threads,
         [&](std::int64_t part) {
@@ -96,13 +111,19 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
             const std::int32_t hi = std::int32_t(nVertices * (part + 1) / threads);
             std::fill(m_stiffness.begin() + lo, m_stiffness.begin() + hi, 0);
             std::fill(m_followSpeed.begin() + lo, m_followSpeed.begin() + hi, 0);
-            for (const ContactShares& share : m_shares)
-                for (std::size_t corner = 0; corner < 3; ++corner) {
-                    const std::int32_t v = share.vertex[corner];
-                    if (v < lo || v >= hi) continue;
-                    m_stiffness[std::size_t(v)] += share.stiffness[corner];
-                    m_followSpeed[std::size_t(v)] += share.speed[corner];
-                }
+            for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {
+                const auto [lowest, highest] = m_chunkVertices[std::size_t(chunk)];
+                if (highest < lo || lowest >= hi) continue;
+                const std::size_t first = m_firstShare[std::size_t(contacts.chunkBegin(chunk))];
+                const std::size_t end = m_firstShare[std::size_t(contacts.chunkEnd(chunk))];
+                for (std::size_t k = first; k < end; ++k)
+                    for (std::size_t corner = 0; corner < 3; ++corner) {
+                        const std::int32_t v = m_shares[k].vertex[corner];
+                        if (v < lo || v >= hi) continue;
+                        m_stiffness[std::size_t(v)] += m_shares[k].stiffness[corner];
+                        m_followSpeed[std::size_t(v)] += m_shares[k].speed[corner];
+                    }
+            }
             for (std::int32_t v = lo; v < hi; ++v)
                 if (m_stiffness[std::size_t(v)] > 0)
                     m_followSpeed[std::size_t(v)] /= m_stiffness[std::size_t(v)];

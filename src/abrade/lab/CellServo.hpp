@@ -100,6 +100,8 @@ private:
     };
     std::vector<std::size_t> m_firstShare; ///< per group: its contacts' first index in m_shares
     std::vector<ContactShares> m_shares;   ///< the membrane's contacts in group order
+    /// Per chunk of contact groups: the lowest and highest vertex its shares reach.
+    std::vector<std::array<std::int32_t, 2>> m_chunkVertices;
     std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
     std::vector<Real> m_followSpeed; ///< u_v, m/s along the vertex normal
     std::vector<Vec3> m_velocities;

@@ -10,7 +10,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace abrade {
@@ -161,11 +163,15 @@ void Simulation::computeMeshContactForces() {
     using Accumulator = MeshContactList::Accumulator;
     const Real dt = m_dt;
     m_meshContacts.beginStep();
+    const std::size_t nMeshes = m_meshes.size();
+    m_meshChunkForces.assign(std::size_t(m_meshContacts.chunkCount()) * nMeshes, Vec3::Zero());
     if (m_meshContacts.chunkCount() == 0) return; // no parallel region for nothing
     parallelFor(m_settings.threads, m_meshContacts.chunkCount(), [&](std::int64_t c) {
         const std::int32_t chunk = std::int32_t(c);
         std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
         std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
+        Vec3* meshForces = m_meshChunkForces.data() + std::size_t(chunk) * nMeshes;
+        std::int32_t lowestVertex = std::numeric_limits<std::int32_t>::max(), highestVertex = -1;
         BodyId body = -1;
         Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
         const std::int32_t end = m_meshContacts.chunkEnd(chunk);
@@ -206,6 +212,8 @@ void Simulation::computeMeshContactForces() {
                 // The wall's material point moves with the barycentric interpolation of its
                 // triangle's vertex velocities.
                 const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
+                lowestVertex = std::min({lowestVertex, tri[0], tri[1], tri[2]});
+                highestVertex = std::max({highestVertex, tri[0], tri[1], tri[2]});
                 const Vec3 wallVelocity =
                     contact.barycentric[0] * wall.vertexVelocities[std::size_t(tri[0])] +
                     contact.barycentric[1] * wall.vertexVelocities[std::size_t(tri[1])] +
@@ -228,39 +236,76 @@ void Simulation::computeMeshContactForces() {
                 load.torque -= arm * n.cross(r.force);
             }
             m_meshContacts.closeGroup(group, load);
+            meshForces[std::size_t(m_meshContacts.mesh(group))] -= load.force;
         }
+        m_meshContacts.setChunkVertices(chunk, lowestVertex, highestVertex);
     },
     /*serialBelow=*/2); // a chunk of 64 groups is worth a thread
 }
 
 void Simulation::reduceMeshForces() {
-    for (MeshWall& wall : m_meshes) {
-        std::fill(wall.vertexForces.begin(), wall.vertexForces.end(), Vec3::Zero());
+    // The totals from the chunks' sums, in chunk order.
+    const std::size_t nMeshes = m_meshes.size();
+    for (MeshWall& wall : m_meshes)
         wall.force.setZero();
-    }
-    // Serial, in group order: few contacts (the membrane's), and a fixed order of additions.
-    for (std::int32_t group = 0; group < m_meshContacts.groupCount(); ++group) {
-        MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
-        for (const MeshWallContact& c : m_meshContacts.contacts(group)) {
-            const auto& tri = wall.mesh.triangles[std::size_t(c.triangle)];
-            for (int k = 0; k < 3; ++k)
-                wall.vertexForces[std::size_t(tri[k])] -= c.barycentric[k] * c.force;
-            wall.force -= c.force;
-        }
-    }
+    for (std::size_t k = 0; k < m_meshChunkForces.size(); ++k)
+        m_meshes[k % nMeshes].force += m_meshChunkForces[k];
+    // The vertex loads: each thread sums one range of every mesh's vertices, from the chunks
+    // whose contacts reach into it, so that every vertex gets its contacts' shares in group
+    // order for any thread count. Groups follow the bodies and the membrane's vertices its
+    // rows, both bottom to top, so a thread mostly reads the contacts it wrote itself.
+    const int threads = m_settings.threads;
+    const std::int32_t chunks = m_meshContacts.chunkCount();
+    parallelFor(
+        threads, threads,
+        [&](std::int64_t part) {
+            const auto rangeOf = [&](const MeshWall& wall) {
+                const std::int64_t n = std::int64_t(wall.vertexForces.size());
+                return std::array<std::int32_t, 2>{std::int32_t(n * part / threads),
+                                                   std::int32_t(n * (part + 1) / threads)};
+            };
+            std::int32_t low = std::numeric_limits<std::int32_t>::max(), high = 0;
+            for (MeshWall& wall : m_meshes) {
+                const auto [lo, hi] = rangeOf(wall);
+                std::fill(wall.vertexForces.begin() + lo, wall.vertexForces.begin() + hi,
+                          Vec3::Zero());
+                low = std::min(low, lo);
+                high = std::max(high, hi);
+            }
+            for (std::int32_t c = 0; c < chunks; ++c) {
+                const auto [lowest, highest] = m_meshContacts.chunkVertices(c);
+                if (highest < low || lowest >= high) continue;
+                const std::int32_t end = m_meshContacts.chunkEnd(c);
+                for (std::int32_t group = m_meshContacts.chunkBegin(c); group < end; ++group) {
+                    MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+                    const auto [lo, hi] = rangeOf(wall);
+                    for (const MeshWallContact& contact : m_meshContacts.contacts(group)) {
+                        const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
+                        for (int k = 0; k < 3; ++k)
+                            if (tri[k] >= lo && tri[k] < hi)
+                                wall.vertexForces[std::size_t(tri[k])] -=
+                                    contact.barycentric[k] * contact.force;
+                    }
+                }
+            }
+        },
+        /*serialBelow=*/2);
 }
 
 void Simulation::moveMeshWalls() {
+    // On the step's threads, each the range of vertices whose loads it sums
+    // (reduceMeshForces).
     const Real dt = m_dt;
     for (MeshWall& wall : m_meshes) {
         std::vector<Vec3>& x = wall.mesh.vertices;
-        Real largest2 = 0;
-        for (std::size_t v = 0; v < x.size(); ++v) {
-            x[v] += wall.vertexVelocities[v] * dt;
-            wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
-            largest2 = std::max(largest2, wall.squaredTravelSinceBuild[v]);
-        }
-        wall.displacementSinceBuild = std::sqrt(largest2);
+        const LargestTwo largest =
+            parallelLargestTwo(m_settings.threads, std::int64_t(x.size()), [&](std::int64_t i) {
+                const std::size_t v = std::size_t(i);
+                x[v] += wall.vertexVelocities[v] * dt;
+                wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
+                return wall.squaredTravelSinceBuild[v];
+            });
+        wall.displacementSinceBuild = std::sqrt(largest.first);
     }
 }
 

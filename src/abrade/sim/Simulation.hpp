@@ -318,6 +318,9 @@ private:
     bool m_hasIdleMembers = false;  ///< some clump member is not a contact member
     bool m_spheresStale = false;    ///< members that are not contact members lag their bodies
     MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere
+    /// Per chunk of mesh groups and per mesh, the force of the chunk's contacts on the mesh
+    /// this step (chunk-major), so that each mesh's total is summed in chunk order.
+    std::vector<Vec3> m_meshChunkForces;
     BodyGrid m_grid;
     /// Per body: half extents of the box about its centroid, in its frame, that holds its
     /// members (measureMemberBoxes); the member-pair search's second bound.

@@ -36,9 +36,10 @@ static_assert(sizeof(Material) == 72, "Material changed");
 static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 360, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
-// Not saved: the damping-work tracking (an output choice) and its per-body scratch, and the
-// member boxes, measured before every search.
-static_assert(sizeof(Simulation) == 1928, "Simulation changed");
+// Not saved: the damping-work tracking (an output choice) and its per-body scratch, the
+// member boxes, measured before every search, and the mesh chunks' forces, written and read
+// within a step.
+static_assert(sizeof(Simulation) == 1952, "Simulation changed");
 #endif
 
 namespace {
