@@ -244,6 +244,7 @@ void Simulation::computeMeshContactForces() {
 }
 
 void Simulation::reduceMeshForces() {
+    if (m_meshes.empty()) return; // no team of threads for nothing
     // The totals from the chunks' sums, in chunk order.
     const std::size_t nMeshes = m_meshes.size();
     for (MeshWall& wall : m_meshes)
