@@ -20,7 +20,8 @@ if [ "$build" -eq 1 ]; then
   cmake --preset fuzz > /dev/null
   cmake --build --preset fuzz -j "$jobs" --target abrade_sanitized_tests
 fi
-# Passive OpenMP waiting: a spinning thread on a shared core slows the tests tenfold.
+# Passive OpenMP waiting: a spinning thread on a shared core slows the tests tenfold. The
+# leak suppressions cover the OpenMP runtime's own per-thread structures only.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  OMP_WAIT_POLICY=PASSIVE \
+  LSAN_OPTIONS="suppressions=$PWD/tests/sanitized/lsan.supp" OMP_WAIT_POLICY=PASSIVE \
   ctest --test-dir build/fuzz -L sanitize -j "$jobs" --output-on-failure --no-tests=error

@@ -1,7 +1,8 @@
-// Loads of mesh walls: the barycentric split of contact forces onto vertices, the wall point
-// velocity interpolated from vertex velocities, and the history rule in a concave corner
-// (a new contact starts with no spring), over a convex ridge (the spring is handed on from
-// face to edge to face) and across the triangles of a flat patch (the load of a plane).
+// Loads of mesh walls: the barycentric split of contact forces onto vertices (in group order
+// on any number of threads), the wall point velocity interpolated from vertex velocities, and
+// the history rule in a concave corner (a new contact starts with no spring), over a convex
+// ridge (the spring is handed on from face to edge to face) and across the triangles of a
+// flat patch (the load of a plane).
 
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 #include "abrade/sim/Simulation.hpp"
@@ -18,6 +19,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -166,6 +168,55 @@ TEST(MeshWallLoads, VertexForcesSumToTheForcesOnTheSpheres) {
                 "|total + sum on bodies| / sum|F| = %.1e\n",
                 sim.meshContacts().contactCount(), (vertices - total).norm() / scale,
                 (total + onBodies).norm() / scale);
+}
+
+// 200 spheres pressed onto a long strip, in the order of their ids along it, as the triaxial
+// sample's bodies follow the membrane's rows: the contact groups then fall into chunks that
+// each reach a stretch of the vertices, and every number of threads from 2 to 16 cuts the
+// vertices elsewhere among those stretches. Each vertex's force must be the shares of its
+// contacts summed in group order, to the bit, as one thread sums them.
+TEST(MeshWallLoads, VertexForcesOnAnyNumberOfThreadsAreTheirContactsSharesInGroupOrder) {
+    const TriangleMesh strip = test::flatGrid(0, 2, 0, 180, kCell);
+    constexpr int kSpheres = 200;
+    constexpr Real kSmall = 3e-3, kSpacing = 7e-3;
+    const auto vertexForces = [&](int threads, std::size_t* chunks) {
+        SimulationSettings settings = fixedStep();
+        settings.threads = threads;
+        Simulation sim(settings);
+        const MaterialId granite = sim.addMaterial(kGranite);
+        sim.addMesh(strip, granite);
+        std::mt19937_64 random(11);
+        std::uniform_real_distribution<Real> unit(-1, 1);
+        for (int i = 0; i < kSpheres; ++i) {
+            const Vec3 centre((i % 2 == 0 ? 5e-3 : 11e-3) + 1e-3 * unit(random), kSpacing * (i + 1),
+                              kSmall - 2e-6 - 1e-6 * unit(random));
+            sim.addSphere(centre, kSmall, granite, Vec3(unit(random), unit(random), -0.1) * 0.05);
+        }
+        sim.run(3);
+        const MeshContactList& list = sim.meshContacts();
+        EXPECT_GE(list.contactCount(), std::size_t(kSpheres));
+        *chunks = std::size_t(list.chunkCount());
+        std::vector<Vec3> expected(strip.vertices.size(), Vec3::Zero());
+        for (std::int32_t g = 0; g < list.groupCount(); ++g)
+            for (const MeshWallContact& c : list.contacts(g))
+                for (int k = 0; k < 3; ++k)
+                    expected[std::size_t(
+                        strip.triangles[std::size_t(c.triangle)][std::size_t(k)])] -=
+                        c.barycentric[k] * c.force;
+        const std::span<const Vec3> got = sim.meshVertexForces(0);
+        for (std::size_t v = 0; v < got.size(); ++v)
+            EXPECT_TRUE(got[v] == expected[v]) << threads << " threads, vertex " << v;
+        return std::vector<Vec3>(got.begin(), got.end());
+    };
+    std::size_t chunks = 0;
+    const std::vector<Vec3> one = vertexForces(1, &chunks);
+    ASSERT_GE(chunks, 3u);
+    for (int threads = 2; threads <= 16; ++threads) {
+        const std::vector<Vec3> many = vertexForces(threads, &chunks);
+        EXPECT_TRUE(many == one) << threads << " threads";
+    }
+    std::printf("vertex forces of %d spheres in %zu chunks: the same bits on 1 to 16 threads\n",
+                kSpheres, chunks);
 }
 
 // Vertices of a flat patch slide in its plane, each at its own random velocity; a sphere
