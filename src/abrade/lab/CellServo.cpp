@@ -107,8 +107,7 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     parallelFor(
         threads, threads,
         [&](std::int64_t part) {
-            const std::int32_t lo = std::int32_t(nVertices * part / threads);
-            const std::int32_t hi = std::int32_t(nVertices * (part + 1) / threads);
+            const auto [lo, hi] = partRange(nVertices, part, threads);
             std::fill(m_stiffness.begin() + lo, m_stiffness.begin() + hi, 0);
             std::fill(m_followSpeed.begin() + lo, m_followSpeed.begin() + hi, 0);
             for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {

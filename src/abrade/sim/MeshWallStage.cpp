@@ -10,7 +10,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -261,9 +260,7 @@ void Simulation::reduceMeshForces() {
         threads, threads,
         [&](std::int64_t part) {
             const auto rangeOf = [&](const MeshWall& wall) {
-                const std::int64_t n = std::int64_t(wall.vertexForces.size());
-                return std::array<std::int32_t, 2>{std::int32_t(n * part / threads),
-                                                   std::int32_t(n * (part + 1) / threads)};
+                return partRange(std::int64_t(wall.vertexForces.size()), part, threads);
             };
             std::int32_t low = std::numeric_limits<std::int32_t>::max(), high = 0;
             for (MeshWall& wall : m_meshes) {
@@ -294,8 +291,8 @@ void Simulation::reduceMeshForces() {
 }
 
 void Simulation::moveMeshWalls() {
-    // On the step's threads, each the range of vertices whose loads it sums
-    // (reduceMeshForces).
+    // On the step's threads, static halves of the vertices: about the ranges whose loads
+    // each thread sums (reduceMeshForces).
     const Real dt = m_dt;
     for (MeshWall& wall : m_meshes) {
         std::vector<Vec3>& x = wall.mesh.vertices;

@@ -7,6 +7,7 @@
 #include "abrade/core/Types.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
 namespace abrade {
@@ -28,6 +29,13 @@ void parallelFor(int threads, std::int64_t n, Body&& body,
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
         body(i);
+}
+
+/// Part `part` of `parts` of the items [0, n): the range a loop over the parts gives each thread
+/// when it sums into items in ranges (each item's sum then in an order of its own).
+inline std::array<std::int32_t, 2> partRange(std::int64_t n, std::int64_t part,
+                                             std::int64_t parts) {
+    return {std::int32_t(n * part / parts), std::int32_t(n * (part + 1) / parts)};
 }
 
 /// The two largest of a set of values, a repeated value counted twice (0 for the missing).
