@@ -235,20 +235,32 @@ void Simulation::reduceForces() {
     // Bodies without candidate contacts had their loads zeroed at the last build.
     const std::int64_t nActive = std::int64_t(m_activeBodies.size());
     const Accumulator* wallLoads = m_wallLoads.data();
+    // The loads of sphere s: its partitions' slots, then its wall contacts (contiguous: wall
+    // keys are sorted by sphere), then its mesh groups.
+    const auto sphereLoads = [&](SphereId s) __attribute__((always_inline)) {
+        Accumulator acc = m_partitions.gather(s);
+        for (std::int32_t k = m_wallStart[s]; k < m_wallStart[s + 1]; ++k) {
+            acc.force += wallLoads[k].force;
+            acc.torque += wallLoads[k].torque;
+        }
+        m_meshContacts.addSphereLoads(s, acc);
+        return acc;
+    };
     parallelFor(m_settings.threads, nActive, [&](std::int64_t k) {
         const BodyId b = m_activeBodies[k];
+        if (m_bodies.isLoneSphere[b]) {
+            // Its one member, at its centre: no lever arm.
+            const Accumulator acc = sphereLoads(m_bodies.firstSphere[b]);
+            m_bodies.contactForce[b] = acc.force;
+            m_bodies.contactTorque[b] = acc.torque;
+            return;
+        }
         const Vec3& centre = m_bodies.position[b];
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
         // Only contact members carry loads: the others would add exact zeros.
         for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m) {
             const SphereId s = m_contactMembers[std::size_t(m)];
-            Accumulator acc = m_partitions.gather(s);
-            // A sphere's wall contacts are contiguous: wall keys are sorted by sphere.
-            for (std::int32_t k = m_wallStart[s]; k < m_wallStart[s + 1]; ++k) {
-                acc.force += wallLoads[k].force;
-                acc.torque += wallLoads[k].torque;
-            }
-            m_meshContacts.addSphereLoads(s, acc);
+            const Accumulator acc = sphereLoads(s);
             force += acc.force;
             torque += acc.torque + (m_spheres.geometry[s].position - centre).cross(acc.force);
         }

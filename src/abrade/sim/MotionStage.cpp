@@ -13,17 +13,20 @@ namespace abrade {
 
 namespace {
 
-// Local (non-viscous) damping per degree of freedom (physics.md §2):
-// F_i ← F_i − α |F_i| sgn(v_i), with the on-step velocity estimate v + ½ a Δt.
-// (copysign differs from sgn only when the estimate is exactly ±0, where YADE's sgn gives
-// no damping; that needs v_i + ½ a_i Δt to cancel exactly, which has measure zero.)
-// Returns the damping load added.
+// Local (non-viscous) damping of one degree of freedom (physics.md §2): the load
+// −α |F| sgn(v), with the on-step velocity estimate v + ½ a Δt. (copysign differs from sgn
+// only when the estimate is exactly ±0, where YADE's sgn gives no damping; that needs
+// v + ½ a Δt to cancel exactly, which has measure zero.)
+inline Real dampingOf(Real load, Real velocity, Real acceleration, Real alpha, Real dt) {
+    return -std::copysign(alpha * std::abs(load), velocity + 0.5 * dt * acceleration);
+}
+
+// Damps each component of `load`; returns the damping load added.
 inline Vec3 dampComponents(Vec3& load, const Vec3& velocity, const Vec3& acceleration, Real alpha,
                            Real dt) {
     Vec3 damping;
     for (int i = 0; i < 3; ++i)
-        damping[i] =
-            -std::copysign(alpha * std::abs(load[i]), velocity[i] + 0.5 * dt * acceleration[i]);
+        damping[i] = dampingOf(load[i], velocity[i], acceleration[i], alpha, dt);
     load += damping;
     return damping;
 }
@@ -49,13 +52,84 @@ inline void placeLoneSphere(SphereStore& spheres, const BodyStore& b, std::int64
     spheres.motion[s] = SphereMotion{b.velocity[i], b.angularVelocity[i]};
 }
 
+// What a step of free motion needs besides the body.
+struct StepConstants {
+    Real dt, alpha, maxTravel;
+    Vec3 freeGravity;   ///< added after damping (the default: a free fall is exact)
+    Vec3 dampedGravity; ///< part of the damped unbalanced force (dampGravity)
+};
+
+// A free body's translation over the step, as kickAndDrift computed it.
+struct Translation {
+    Vec3 velocityBefore, velocity, position, dampingForce;
+    Real dampingWork(Real dt) const {
+        return dampingWorkOf(dampingForce, velocityBefore, velocity, dt);
+    }
+};
+
+// Kicks and drifts free body i: by default gravity is added after damping, so it is not
+// damped and a free fall is exact; with dampGravity it is part of the damped unbalanced
+// force, so a body resting under gravity has no damping force left to chatter
+// (docs/engine.md). The new state is computed in locals and stored once: a Vec3 is stored as
+// two lanes and one, and a load of it right after stalls on the stores (perf of B1d put a
+// fifth of the integration on one such load).
+inline Translation kickAndDrift(BodyStore& b, std::int64_t i, const StepConstants& k) {
+    const Real invMass = b.inverseMass[i];
+    Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * k.dampedGravity;
+    const Vec3 before = b.velocity[i];
+    const Vec3 damping =
+        dampComponents(force, before, force * invMass + k.freeGravity, k.alpha, k.dt);
+    const Vec3 velocity = before + (force * invMass + k.freeGravity) * k.dt;
+    const Vec3 position = b.position[i] + velocity * k.dt;
+    b.velocity[i] = velocity;
+    b.position[i] = position;
+    return {before, velocity, position, damping};
+}
+
+// A step of free lone sphere i, which is its own member and is placed at once: the body
+// step above with isotropic inertia (ω̇ = T/I; the orientation of a centred sphere is not
+// needed), written out per component and stored once. The same arithmetic, but GCC keeps
+// Eigen's temporaries of the general path on the stack, and B1d (lone spheres only) spent a
+// fifth of its step here. Returns the fault screen (mayHaveFault).
+inline bool stepFreeLoneSphere(BodyStore& b, SphereStore& spheres, std::int64_t i,
+                               const StepConstants& k, Real* dampingWork) {
+    const Real mass = b.mass[i], invMass = b.inverseMass[i], invInertia = b.inverseInertia[i][0];
+    const Real dt = k.dt;
+    Vec3 position, velocity, angularVelocity;
+    Real work = 0;
+    for (int c = 0; c < 3; ++c) {
+        Real force = b.contactForce[i][c] + b.appliedForce[i][c] + mass * k.dampedGravity[c];
+        const Real v0 = b.velocity[i][c];
+        const Real dampingForce =
+            dampingOf(force, v0, force * invMass + k.freeGravity[c], k.alpha, dt);
+        force += dampingForce;
+        velocity[c] = v0 + (force * invMass + k.freeGravity[c]) * dt;
+        position[c] = b.position[i][c] + velocity[c] * dt;
+        Real torque = b.contactTorque[i][c] + b.appliedTorque[i][c];
+        const Real w0 = b.angularVelocity[i][c];
+        const Real dampingTorque = dampingOf(torque, w0, torque * invInertia, k.alpha, dt);
+        torque += dampingTorque;
+        angularVelocity[c] = w0 + torque * (dt * invInertia);
+        work += dampingForce * (v0 + velocity[c]) + dampingTorque * (w0 + angularVelocity[c]);
+    }
+    if (dampingWork) dampingWork[i] = -0.5 * dt * work;
+    b.position[i] = position;
+    b.velocity[i] = velocity;
+    b.angularVelocity[i] = angularVelocity;
+    const SphereId s = b.firstSphere[i];
+    spheres.geometry[s].position = position;
+    spheres.motion[s] = SphereMotion{velocity, angularVelocity};
+    return mayHaveFault(b, std::size_t(i), velocity, angularVelocity, dt, k.maxTravel);
+}
+
 } // namespace
 
 bool Simulation::integrateBodies() {
     const Real dt = m_dt, alpha = m_settings.damping;
-    const Vec3 freeGravity = m_settings.dampGravity ? Vec3::Zero() : m_settings.gravity;
-    const Vec3 dampedGravity = m_settings.dampGravity ? m_settings.gravity : Vec3::Zero();
     const Real maxTravel = m_settings.maxStepTravel;
+    const StepConstants constants{dt, alpha, maxTravel,
+                                  m_settings.dampGravity ? Vec3::Zero() : m_settings.gravity,
+                                  m_settings.dampGravity ? m_settings.gravity : Vec3::Zero()};
     BodyStore& b = m_bodies;
     const std::int64_t n = std::int64_t(b.size());
     if (m_trackDampingWork) m_bodyDampingWork.assign(std::size_t(n), 0);
@@ -68,6 +142,11 @@ bool Simulation::integrateBodies() {
     // reloaded every array's address from its captures for each body.
     const auto integrate = [&](std::int64_t i) __attribute__((always_inline)) {
         const bool lone = b.isLoneSphere[i];
+        if (lone && b.motion[i] == Motion::Free) {
+            if (stepFreeLoneSphere(b, m_spheres, i, constants, dampingWork))
+                failed.store(true, std::memory_order_relaxed);
+            return;
+        }
         switch (b.motion[i]) {
         case Motion::Fixed:
             break;
@@ -79,37 +158,10 @@ bool Simulation::integrateBodies() {
                 b.orientation[i] = rotatedBy(b.orientation[i], b.angularVelocity[i], dt);
             break;
         case Motion::Free: {
-            // Translation: by default gravity is added after damping, so it is not damped and
-            // a free fall is exact; with dampGravity it is part of the damped unbalanced force,
-            // so a body resting under gravity has no damping force left to chatter
-            // (docs/engine.md).
-            const Real invMass = b.inverseMass[i];
-            Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * dampedGravity;
-            const Vec3 dampingForce =
-                dampComponents(force, b.velocity[i], force * invMass + freeGravity, alpha, dt);
-            const Vec3 velocityBefore = b.velocity[i], angularVelocityBefore = b.angularVelocity[i];
-            b.velocity[i] += (force * invMass + freeGravity) * dt;
-            b.position[i] += b.velocity[i] * dt;
+            const Translation moved = kickAndDrift(b, i, constants);
             Vec3 dampingTorque = Vec3::Zero();
-            // Only read where tracked (dampingWork), as the loads above.
-            const auto work = [&] {
-                return dampingWorkOf(dampingForce, velocityBefore, b.velocity[i], dt) +
-                       dampingWorkOf(dampingTorque, angularVelocityBefore, b.angularVelocity[i],
-                                     dt);
-            };
-
+            const Vec3 angularVelocityBefore = b.angularVelocity[i];
             Vec3 torque = b.contactTorque[i] + b.appliedTorque[i];
-            if (lone) {
-                // Isotropic inertia: ω̇ = T/I; the orientation of a centred sphere is not needed.
-                const Real invInertia = b.inverseInertia[i][0];
-                dampingTorque =
-                    dampComponents(torque, b.angularVelocity[i], torque * invInertia, alpha, dt);
-                b.angularVelocity[i] += torque * (dt * invInertia);
-                if (dampingWork) dampingWork[i] = work();
-                // A lone sphere is its own member: placed while it is hot, and inline.
-                placeLoneSphere(m_spheres, b, i);
-                break;
-            }
             Quat& q = b.orientation[i];
             const Vec3& inverseInertia = b.inverseInertia[i];
             if (torque.squaredNorm() != 0) {
@@ -125,7 +177,10 @@ bool Simulation::integrateBodies() {
                 const Vec3 bodyMomentum = freeRotation(q, b.angularMomentum[i], inverseInertia, dt);
                 b.angularVelocity[i] = q * Vec3(bodyMomentum.cwiseProduct(inverseInertia));
             }
-            if (dampingWork) dampingWork[i] = work();
+            if (dampingWork)
+                dampingWork[i] =
+                    moved.dampingWork(dt) +
+                    dampingWorkOf(dampingTorque, angularVelocityBefore, b.angularVelocity[i], dt);
             break;
         }
         }

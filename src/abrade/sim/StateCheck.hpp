@@ -28,20 +28,26 @@ template <class V> bool allFinite(const V& v) {
     return (v * 0).sum() == 0;
 }
 
-/// The screen Simulation::integrateBodies applies to body i after its step of length `dt`:
-/// true if its velocity or angular velocity is not finite or, for a free body, over the
-/// travel limits of bodyFault. A NaN or an infinity that arises anywhere in a body's state
-/// reaches these two in the same step (v += F·Δt/m; ω from the torque, the angular momentum
-/// and the orientation; x += v·Δt from a finite v stays finite), and !(a ≤ b) is true for a
-/// NaN a: so the screen is never false in a step where bodyFault first finds something, and
-/// it reads only what the integration has at hand (its cost: docs/reliability.md).
-inline bool mayHaveFault(const BodyStore& b, std::size_t i, Real dt, Real maxTravel) {
+/// The screen Simulation::integrateBodies applies to body i after its step of length `dt`,
+/// given the velocities it has just computed for it: true if its velocity or angular velocity is
+/// not finite or, for a free body, over the travel limits of bodyFault. A NaN or an infinity that
+/// arises anywhere in a body's state reaches these two in the same step (v += F·Δt/m; ω from the
+/// torque, the angular momentum and the orientation; x += v·Δt from a finite v stays finite), and
+/// !(a ≤ b) is true for a NaN a: so the screen is never false in a step where bodyFault first finds
+/// something, and it reads only what the integration has at hand (its cost: docs/reliability.md).
+inline bool mayHaveFault(const BodyStore& b, std::size_t i, const Vec3& velocity,
+                         const Vec3& angularVelocity, Real dt, Real maxTravel) {
     const Real dt2 = dt * dt;
-    const Real move = b.velocity[i].squaredNorm() * dt2;
-    const Real turn = b.angularVelocity[i].squaredNorm() * dt2;
+    const Real move = velocity.squaredNorm() * dt2;
+    const Real turn = angularVelocity.squaredNorm() * dt2;
     if (b.motion[i] != Motion::Free) return !(move + turn < std::numeric_limits<Real>::infinity());
     const Real limit = maxTravel * b.boundingRadius[i];
     return !(move <= limit * limit) | !(turn <= maxTravel * maxTravel);
+}
+
+/// The same, reading body i's velocities from the store.
+inline bool mayHaveFault(const BodyStore& b, std::size_t i, Real dt, Real maxTravel) {
+    return mayHaveFault(b, i, b.velocity[i], b.angularVelocity[i], dt, maxTravel);
 }
 
 /// What is wrong with body i after its step of length `dt`, in the order a step computes
