@@ -312,6 +312,9 @@ void Simulation::indexContacts() {
             m_bodies.contactTorque[i].setZero();
         }
     }
+    m_contactMemberLocal.resize(m_contactMembers.size());
+    for (std::size_t m = 0; m < m_contactMembers.size(); ++m)
+        m_contactMemberLocal[m] = m_spheres.localPosition[std::size_t(m_contactMembers[m])];
 }
 
 } // namespace abrade

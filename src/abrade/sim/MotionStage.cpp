@@ -197,10 +197,11 @@ bool Simulation::integrateBodies() {
 
 namespace {
 
-// Places member s of a clump at (x, v, ω) whose body→world rotation matrix is `rotation`.
-inline void placeMember(SphereStore& spheres, SphereId s, const Vec3& x, const Vec3& v,
-                        const Vec3& w, const Mat3& rotation) {
-    const Vec3 offset = rotation * spheres.localPosition[s];
+// Places member s of a clump, whose centre in the body frame is `local`, at (x, v, ω) whose
+// body→world rotation matrix is `rotation`.
+inline void placeMember(SphereStore& spheres, SphereId s, const Vec3& local, const Vec3& x,
+                        const Vec3& v, const Vec3& w, const Mat3& rotation) {
+    const Vec3 offset = rotation * local;
     spheres.geometry[s].position = x + offset;
     spheres.motion[s] = SphereMotion{v + w.cross(offset), w};
 }
@@ -219,7 +220,7 @@ void Simulation::placeMembers(std::int64_t i) {
     }
     const Mat3 rotation = b.orientation[i].toRotationMatrix();
     for (SphereId s = first; s < first + b.sphereCount[i]; ++s)
-        placeMember(m_spheres, s, x, v, w, rotation);
+        placeMember(m_spheres, s, m_spheres.localPosition[s], x, v, w, rotation);
 }
 
 void Simulation::placeContactMembers(std::int64_t k) {
@@ -227,8 +228,8 @@ void Simulation::placeContactMembers(std::int64_t k) {
     const BodyStore& b = m_bodies;
     const Mat3 rotation = b.orientation[i].toRotationMatrix();
     for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m)
-        placeMember(m_spheres, m_contactMembers[m], b.position[i], b.velocity[i],
-                    b.angularVelocity[i], rotation);
+        placeMember(m_spheres, m_contactMembers[m], m_contactMemberLocal[m], b.position[i],
+                    b.velocity[i], b.angularVelocity[i], rotation);
 }
 
 void Simulation::updateMemberSpheres() {

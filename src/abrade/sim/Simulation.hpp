@@ -315,6 +315,12 @@ private:
     /// Only they are placed and reduced every step.
     std::vector<SphereId> m_contactMembers;
     std::vector<std::int32_t> m_memberStart;
+    /// The contact members' centres in their bodies' frames, in m_contactMembers' order: the
+    /// placement of every step reads them in sequence, where the spheres' own store, read at
+    /// the members' scattered ids, missed the cache on most of them (perf of the paper's
+    /// shear step: 70% of the placement on that load). Copied by indexContacts, and for a
+    /// reshaped body by reshapeBody.
+    std::vector<Vec3> m_contactMemberLocal;
     bool m_hasIdleMembers = false;  ///< some clump member is not a contact member
     bool m_spheresStale = false;    ///< members that are not contact members lag their bodies
     MeshContactList m_meshContacts; ///< (sphere, mesh) groups, sorted by sphere

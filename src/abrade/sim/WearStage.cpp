@@ -3,6 +3,7 @@
 
 #include "abrade/sim/Simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -97,6 +98,14 @@ void Simulation::reshapeBody(BodyId body, std::span<const Sphere> members,
     }
     b.memberReach[body] = reach;
     b.boundingRadius[body] = bound;
+    // The placement's copy of the body-frame centres of its contact members.
+    const auto active = std::lower_bound(m_activeBodies.begin(), m_activeBodies.end(), body);
+    if (active != m_activeBodies.end() && *active == body) {
+        const std::size_t k = std::size_t(active - m_activeBodies.begin());
+        for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m)
+            m_contactMemberLocal[std::size_t(m)] =
+                m_spheres.localPosition[std::size_t(m_contactMembers[std::size_t(m)])];
+    }
     placeMembers(body);
     // The skin is checked before the next forces; a merged member needs a build (histories
     // are carried by key). The new mass enters the time step at its next periodic estimate.
