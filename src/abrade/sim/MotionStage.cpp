@@ -70,51 +70,56 @@ struct Translation {
 // Kicks and drifts free body i: by default gravity is added after damping, so it is not
 // damped and a free fall is exact; with dampGravity it is part of the damped unbalanced
 // force, so a body resting under gravity has no damping force left to chatter
-// (docs/engine.md). Per component, into locals stored once: a Vec3 is stored as two lanes and
-// one, and a load of it right after stalls on the stores; GCC also kept the Eigen
-// temporaries of this step on the stack (perf of B1d put a fifth of the integration on one
-// such load). Inline, so that a caller's locals stay in registers.
-inline __attribute__((always_inline)) Translation kickAndDrift(BodyStore& b, std::int64_t i,
-                                                               const StepConstants& k) {
-    const Real mass = b.mass[i], invMass = b.inverseMass[i];
-    Translation t;
-    for (int c = 0; c < 3; ++c) {
-        Real force = b.contactForce[i][c] + b.appliedForce[i][c] + mass * k.dampedGravity[c];
-        t.velocityBefore[c] = b.velocity[i][c];
-        t.dampingForce[c] = dampingOf(force, t.velocityBefore[c],
-                                      force * invMass + k.freeGravity[c], k.alpha, k.dt);
-        force += t.dampingForce[c];
-        t.velocity[c] = t.velocityBefore[c] + (force * invMass + k.freeGravity[c]) * k.dt;
-        t.position[c] = b.position[i][c] + t.velocity[c] * k.dt;
-    }
-    b.velocity[i] = t.velocity;
-    b.position[i] = t.position;
-    return t;
+// (docs/engine.md). The new state is computed in locals and stored once: a Vec3 is stored as
+// two lanes and one, and a load of it right after stalls on the stores (perf of B1d put a
+// fifth of the integration on one such load).
+inline Translation kickAndDrift(BodyStore& b, std::int64_t i, const StepConstants& k) {
+    const Real invMass = b.inverseMass[i];
+    Vec3 force = b.contactForce[i] + b.appliedForce[i] + b.mass[i] * k.dampedGravity;
+    const Vec3 before = b.velocity[i];
+    const Vec3 damping =
+        dampComponents(force, before, force * invMass + k.freeGravity, k.alpha, k.dt);
+    const Vec3 velocity = before + (force * invMass + k.freeGravity) * k.dt;
+    const Vec3 position = b.position[i] + velocity * k.dt;
+    b.velocity[i] = velocity;
+    b.position[i] = position;
+    return {before, velocity, position, damping};
 }
 
 // A step of free lone sphere i, which is its own member and is placed at once: the body
-// step with isotropic inertia (ω̇ = T/I; the orientation of a centred sphere is not needed),
-// its rotation per component like kickAndDrift. Returns the fault screen (mayHaveFault).
+// step above with isotropic inertia (ω̇ = T/I; the orientation of a centred sphere is not
+// needed), written out per component and stored once. The same arithmetic, but GCC keeps
+// Eigen's temporaries of the general path on the stack, and B1d (lone spheres only) spent a
+// fifth of its step here. Returns the fault screen (mayHaveFault).
 inline bool stepFreeLoneSphere(BodyStore& b, SphereStore& spheres, std::int64_t i,
                                const StepConstants& k, Real* dampingWork) {
-    const Translation moved = kickAndDrift(b, i, k);
-    const Real invInertia = b.inverseInertia[i][0];
-    Vec3 before, damping, angularVelocity;
+    const Real mass = b.mass[i], invMass = b.inverseMass[i], invInertia = b.inverseInertia[i][0];
+    const Real dt = k.dt;
+    Vec3 position, velocity, angularVelocity;
+    Real work = 0;
     for (int c = 0; c < 3; ++c) {
+        Real force = b.contactForce[i][c] + b.appliedForce[i][c] + mass * k.dampedGravity[c];
+        const Real v0 = b.velocity[i][c];
+        const Real dampingForce =
+            dampingOf(force, v0, force * invMass + k.freeGravity[c], k.alpha, dt);
+        force += dampingForce;
+        velocity[c] = v0 + (force * invMass + k.freeGravity[c]) * dt;
+        position[c] = b.position[i][c] + velocity[c] * dt;
         Real torque = b.contactTorque[i][c] + b.appliedTorque[i][c];
-        before[c] = b.angularVelocity[i][c];
-        damping[c] = dampingOf(torque, before[c], torque * invInertia, k.alpha, k.dt);
-        torque += damping[c];
-        angularVelocity[c] = before[c] + torque * (k.dt * invInertia);
+        const Real w0 = b.angularVelocity[i][c];
+        const Real dampingTorque = dampingOf(torque, w0, torque * invInertia, k.alpha, dt);
+        torque += dampingTorque;
+        angularVelocity[c] = w0 + torque * (dt * invInertia);
+        work += dampingForce * (v0 + velocity[c]) + dampingTorque * (w0 + angularVelocity[c]);
     }
+    if (dampingWork) dampingWork[i] = -0.5 * dt * work;
+    b.position[i] = position;
+    b.velocity[i] = velocity;
     b.angularVelocity[i] = angularVelocity;
-    if (dampingWork)
-        dampingWork[i] =
-            moved.dampingWork(k.dt) + dampingWorkOf(damping, before, angularVelocity, k.dt);
     const SphereId s = b.firstSphere[i];
-    spheres.geometry[s].position = moved.position;
-    spheres.motion[s] = SphereMotion{moved.velocity, angularVelocity};
-    return mayHaveFault(b, std::size_t(i), moved.velocity, angularVelocity, k.dt, k.maxTravel);
+    spheres.geometry[s].position = position;
+    spheres.motion[s] = SphereMotion{velocity, angularVelocity};
+    return mayHaveFault(b, std::size_t(i), velocity, angularVelocity, dt, k.maxTravel);
 }
 
 } // namespace
