@@ -44,7 +44,9 @@ void matchContactHistory(std::span<const MeshWallContact> previous,
     }
 }
 
-void MeshContactList::rebuild(std::span<const MeshCandidate> sorted, std::size_t nSpheres) {
+void MeshContactList::rebuild(std::span<const MeshCandidate> sorted,
+                              std::span<const BodyId> sphereBodies) {
+    const std::size_t nSpheres = sphereBodies.size();
     std::vector<std::uint64_t> keys;
     std::vector<std::int32_t> candidateStart{0}, candidates;
     std::vector<Real> clearance;
@@ -82,6 +84,10 @@ void MeshContactList::rebuild(std::span<const MeshCandidate> sorted, std::size_t
         ++m_sphereStart[std::size_t(keyFirst(key)) + 1];
     for (std::size_t s = 0; s < nSpheres; ++s)
         m_sphereStart[s + 1] += m_sphereStart[s];
+
+    m_body.resize(keys.size());
+    for (std::size_t g = 0; g < keys.size(); ++g)
+        m_body[g] = sphereBodies[std::size_t(keyFirst(keys[g]))];
 
     m_keys = std::move(keys);
     m_candidateStart = std::move(candidateStart);

@@ -74,10 +74,11 @@ public:
     /// Groups per chunk of work.
     static constexpr std::int32_t kGroupsPerChunk = 64;
 
-    /// Replaces the groups by those of `sortedCandidates` (ascending, no repeats) over nSpheres
-    /// spheres. A group whose key was already present keeps its last contacts (and so their
-    /// history): the history survives rebuilds.
-    void rebuild(std::span<const MeshCandidate> sortedCandidates, std::size_t nSpheres);
+    /// Replaces the groups by those of `sortedCandidates` (ascending, no repeats) over the
+    /// spheres whose bodies are `sphereBodies` (one per sphere). A group whose key was already
+    /// present keeps its last contacts (and so their history): the history survives rebuilds.
+    void rebuild(std::span<const MeshCandidate> sortedCandidates,
+                 std::span<const BodyId> sphereBodies);
 
     /// Number of (sphere, mesh) groups.
     std::int32_t groupCount() const { return std::int32_t(m_keys.size()); }
@@ -87,6 +88,9 @@ public:
     SphereId sphere(std::int32_t g) const { return keyFirst(m_keys[std::size_t(g)]); }
     /// The mesh of group g.
     MeshId mesh(std::int32_t g) const { return keySecond(m_keys[std::size_t(g)]); }
+    /// The body of group g's sphere. Kept in group order, so that the contact loop reads it
+    /// in sequence: looked up by sphere, among 120 000, it missed the cache at every group.
+    BodyId body(std::int32_t g) const { return m_body[std::size_t(g)]; }
     /// Candidate triangles of group g, ascending.
     std::span<const std::int32_t> candidates(std::int32_t g) const;
     /// The least clearance of group g's candidates (MeshCandidate::clearance): while its
@@ -188,6 +192,7 @@ private:
     }
 
     std::vector<std::uint64_t> m_keys;
+    std::vector<BodyId> m_body; ///< per group: its sphere's body
     /// CSR: candidates of group g are m_candidates[m_candidateStart[g] .. [g + 1]).
     std::vector<std::int32_t> m_candidateStart{0};
     std::vector<std::int32_t> m_candidates;

@@ -12,8 +12,10 @@ namespace {
 
 // Unit vector in the plane of triangle (start, end, opposite), perpendicular to the edge
 // (start, end) and pointing into the triangle; zero for a degenerate triangle, which then
-// constrains nothing.
-Vec3 inwardPerpendicular(const Vec3& start, const Vec3& end, const Vec3& opposite) {
+// constrains nothing. Inlined: returned from a call, the vector came back through memory and
+// its caller's load of it stalled on the callee's stores (perf, session 24).
+[[gnu::always_inline]] inline Vec3 inwardPerpendicular(const Vec3& start, const Vec3& end,
+                                                       const Vec3& opposite) {
     const Vec3 edge = end - start;
     const Vec3 across = opposite - start;
     const Real len2 = edge.squaredNorm();
@@ -86,21 +88,6 @@ bool preferred(const MeshContact& x, const MeshContact& y) {
 }
 
 } // namespace
-
-bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
-                               const TriangleShape& shape) {
-    const Vec3& n = shape.cross;
-    const Vec3 offset = centre - a;
-    const Real n2 = n.squaredNorm();
-    const Real height = n.dot(offset);
-    const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
-    if (!(height * height > reach * reach * n2)) return false;
-    // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
-    // is at least |n| / (longest edge)², so its plane is not trusted. (Asked only of a plane
-    // that would reject the sphere: two thirds of the membrane's candidates cross theirs.)
-    const Real longest2 = std::max({shape.lab, shape.lbc, shape.lca});
-    return !(n2 < 1e-8 * longest2 * longest2);
-}
 
 void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topology, const Vec3& centre,
                         Real radius, std::span<const std::int32_t> candidateTriangles,

@@ -6,6 +6,7 @@
 #include "abrade/core/Types.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -56,8 +57,23 @@ struct MeshContact {
 /// radius by a millionth of (radius + |centre − a|₁), far above the roundoff of the normal
 /// (triangleCross: ε over the sine of the largest angle), and a sliver (twice its area below
 /// 1e-4 of its longest edge squared) is never rejected.
-bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
-                               const TriangleShape& shape);
+/// Inline, so that the shape its caller has just measured stays in registers: called, it
+/// read the shape's cross product back from the caller's stack across two of its stores, and
+/// the load stalled (a third of its time; perf, session 24).
+inline bool sphereBeyondTrianglePlane(const Vec3& centre, Real radius, const Vec3& a,
+                                      const TriangleShape& shape) {
+    const Vec3& n = shape.cross;
+    const Vec3 offset = centre - a;
+    const Real n2 = n.squaredNorm();
+    const Real height = n.dot(offset);
+    const Real reach = radius + 1e-6 * (radius + offset.cwiseAbs().sum());
+    if (!(height * height > reach * reach * n2)) return false;
+    // A sliver: its normal carries a roundoff of ε over the sine of its largest angle, which
+    // is at least |n| / (longest edge)², so its plane is not trusted. (Asked only of a plane
+    // that would reject the sphere: two thirds of the membrane's candidates cross theirs.)
+    const Real longest2 = std::max({shape.lab, shape.lbc, shape.lca});
+    return !(n2 < 1e-8 * longest2 * longest2);
+}
 
 /// Appends to `out` the contacts of one sphere (centre m, radius m) with one mesh, looking only
 /// at `candidateTriangles`, which must include every triangle closer to the centre than

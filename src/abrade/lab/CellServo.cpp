@@ -64,7 +64,6 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     }
     m_shares.resize(m_firstShare.back());
     const BodyStore& bodies = sim.bodies();
-    const std::span<const BodyId> bodyOf = sim.sphereBodies();
     // By chunk of groups, noting the lowest and highest vertex each chunk's shares reach.
     const std::int32_t chunks = contacts.chunkCount();
     m_chunkVertices.resize(std::size_t(chunks));
@@ -75,7 +74,7 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
             const std::int32_t end = contacts.chunkEnd(std::int32_t(chunk));
             for (std::int32_t g = contacts.chunkBegin(std::int32_t(chunk)); g < end; ++g) {
                 if (contacts.mesh(g) != m_cell.membrane) continue;
-                const BodyId b = bodyOf[std::size_t(contacts.sphere(g))];
+                const BodyId b = contacts.body(g);
                 ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
                 for (const MeshWallContact& c : contacts.contacts(g)) {
                     const auto& t = wall.mesh.triangles[std::size_t(c.triangle)];

@@ -20,21 +20,14 @@ struct ShearHistory {
 };
 static_assert(sizeof(ShearHistory) == 5 * sizeof(Real), "history is read as 5 plain numbers");
 
-/// What the law returns for one contact and one step.
-struct ContactResponse {
-    Vec3 force;           ///< total contact force on body B (minus on A), N
-    Real normalForce;     ///< F_n ≥ 0, N
-    Real sliding;         ///< S of this step: tangential increment removed by the cap, m
-    Real normalStiffness; ///< k_n = dF_n/dδ = 2 E* √(R*δ), N/m (for the time step)
-    Real shearStiffness;  ///< k_s = 8 G* √(R*δ), N/m
-};
-
-/// The law on plain numbers: the one implementation, which the Vec3 forms below wrap.
-/// Branch-free (selects only, no Eigen), so that a loop over contacts vectorises.
+/// The law on plain numbers: the one implementation, which the sphere–sphere loop and
+/// sphereWallStep below call. Branch-free (selects only, no Eigen), so that a loop over contacts
+/// vectorises.
 namespace law {
 
 /// Rotates the spring (fx, fy, fz) into the tangent plane of the unit normal n, after a
-/// twist of `twist` rad about n, keeping its magnitude (see rotateShearForce).
+/// twist of `twist` rad about n, keeping its magnitude: a rotation of the spring with the
+/// contact, so that a rigidly rotating pair does not load its spring.
 inline void rotateShear(Real nx, Real ny, Real nz, Real twist, Real& fx, Real& fy, Real& fz) {
     const Real before2 = fx * fx + fy * fy + fz * fz;
     const Real normal = nx * fx + ny * fy + nz * fz;
@@ -85,39 +78,46 @@ inline void hertzMindlin(Real nx, Real ny, Real nz, Real overlap, Real effRadius
 
 } // namespace law
 
-/// Turns the stored shear force into the current tangent plane (normal n, unit), keeping
-/// its magnitude, after a twist of `twistAngle` (rad) about n: a rotation of the spring
-/// with the contact, so that a rigidly rotating pair does not load its spring.
-inline void rotateShearForce(Vec3& shearForce, const Vec3& n, Real twistAngle) {
-    law::rotateShear(n.x(), n.y(), n.z(), twistAngle, shearForce.x(), shearForce.y(),
-                     shearForce.z());
-}
+/// What one step of a sphere–wall contact gives the sphere.
+struct SphereWallResponse {
+    Vec3 force;       ///< on the sphere (body B), N; the wall receives −force
+    Vec3 torque;      ///< on the sphere about its centre, N m
+    Real normalForce; ///< F_n ≥ 0, N
+    Real sliding;     ///< S of this step, m
+};
 
-/// Advances one contact by one step. n: unit normal from A to B; overlap δ > 0;
-/// effRadius R* (R1R2/(R1+R2), or R for a wall); tangentialIncrement: this step's
-/// relative tangential displacement of B with respect to A at the contact point (m).
-/// The stored shear force must already be rotated into the tangent plane of n.
-inline ContactResponse hertzMindlin(const Vec3& n, Real overlap, Real effRadius,
-                                    const Vec3& tangentialIncrement, const PairParams& pair,
-                                    ShearHistory& history) {
-    ContactResponse r;
-    law::hertzMindlin(n.x(), n.y(), n.z(), overlap, effRadius, tangentialIncrement.x(),
-                      tangentialIncrement.y(), tangentialIncrement.z(), pair,
-                      history.shearForce.x(), history.shearForce.y(), history.shearForce.z(),
-                      history.slidingDistance, history.frictionalWork, r.force.x(), r.force.y(),
-                      r.force.z(), r.normalForce, r.sliding, r.normalStiffness, r.shearStiffness);
+/// One step of a contact between a sphere and a wall (body A), the form plane and mesh walls
+/// use: n is the unit normal from the wall towards the sphere centre, δ > 0 the overlap, r
+/// the radius (R* = r), v and ω the sphere's velocity and spin, u the velocity of the wall's
+/// material point at the contact. The sphere's material point at p = x − arm·n (arm = r − δ/2)
+/// moves at v − arm ω × n; the tangential part of its velocity relative to u, times dt, is the
+/// increment, and the spring first turns with the pair's mean spin ½ n·ω about n. Written on
+/// plain numbers and stored once: GCC kept the Eigen form's temporaries on the stack, and the
+/// loads of them stalled on their stores (perf of the membrane's contact loop, session 24).
+inline SphereWallResponse sphereWallStep(const Vec3& n, Real overlap, Real radius, const Vec3& v,
+                                         const Vec3& w, const Vec3& u, Real dt,
+                                         const PairParams& pair, ShearHistory& history) {
+    const Real nx = n.x(), ny = n.y(), nz = n.z();
+    const Real arm = radius - 0.5 * overlap;
+    const Real rx = v.x() - arm * (w.y() * nz - w.z() * ny) - u.x();
+    const Real ry = v.y() - arm * (w.z() * nx - w.x() * nz) - u.y();
+    const Real rz = v.z() - arm * (w.x() * ny - w.y() * nx) - u.z();
+    const Real meanSpin = 0.5 * (nx * w.x() + ny * w.y() + nz * w.z());
+    const Real rn = nx * rx + ny * ry + nz * rz;
+    const Real dux = (rx - nx * rn) * dt, duy = (ry - ny * rn) * dt, duz = (rz - nz * rn) * dt;
+    Real sx = history.shearForce.x(), sy = history.shearForce.y(), sz = history.shearForce.z();
+    law::rotateShear(nx, ny, nz, meanSpin * dt, sx, sy, sz);
+    Real fx, fy, fz, kn, ks;
+    SphereWallResponse r;
+    law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz, pair, sx, sy, sz,
+                      history.slidingDistance, history.frictionalWork, fx, fy, fz, r.normalForce,
+                      r.sliding, kn, ks);
+    history.shearForce = Vec3(sx, sy, sz);
+    r.force = Vec3(fx, fy, fz);
+    // The arm lies along −n: the torque is −arm · (n × F).
+    r.torque =
+        Vec3(-arm * (ny * fz - nz * fy), -arm * (nz * fx - nx * fz), -arm * (nx * fy - ny * fx));
     return r;
-}
-
-/// One step of a contact from its kinematics (the form walls use): the tangential part of
-/// the relative velocity of B's material point w.r.t. A's, times dt, is the increment; the
-/// spring first turns with the pair's mean spin `meanSpin` (rad/s) about the normal n.
-inline ContactResponse contactStep(const Vec3& n, Real overlap, Real effRadius,
-                                   const Vec3& relativeVelocity, Real meanSpin, Real dt,
-                                   const PairParams& pair, ShearHistory& history) {
-    const Vec3 tangential = relativeVelocity - n * n.dot(relativeVelocity);
-    rotateShearForce(history.shearForce, n, meanSpin * dt);
-    return hertzMindlin(n, overlap, effRadius, tangential * dt, pair, history);
 }
 
 } // namespace abrade

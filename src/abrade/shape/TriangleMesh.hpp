@@ -23,9 +23,12 @@ struct TriangleMesh {
 
 /// What the narrow phase measures of a triangle (a, b, c) once per candidate and its tests
 /// share (triangleShape): the squared edges and triangleCross.
+/// The cross product comes first: a callee that loads its first two components as one
+/// vector then finds them within one of the caller's stores (with the edges first they
+/// straddled two, and the load stalled; perf, session 24).
 struct TriangleShape {
-    Real lab, lbc, lca; ///< |b − a|², |c − b|², |a − c|², m²
     Vec3 cross;         ///< triangleCross(a, b, c), m²
+    Real lab, lbc, lca; ///< |b − a|², |c − b|², |a − c|², m²
 };
 
 /// The edges of (a, b, c) and (b − a) × (c − a), the right-hand normal times twice the area.
@@ -36,7 +39,7 @@ inline TriangleShape triangleShape(const Vec3& a, const Vec3& b, const Vec3& c) 
     const Vec3 ab = b - a;
     const Vec3 bc = c - b;
     const Vec3 ca = a - c;
-    TriangleShape shape{ab.squaredNorm(), bc.squaredNorm(), ca.squaredNorm(), Vec3::Zero()};
+    TriangleShape shape{Vec3::Zero(), ab.squaredNorm(), bc.squaredNorm(), ca.squaredNorm()};
     // Every cyclic pair gives the same exact vector: ab × bc = bc × ca = ca × ab
     // = (b − a) × (c − a). Leaving out the longest edge keeps the best-conditioned pair.
     if (shape.lab >= shape.lbc && shape.lab >= shape.lca)

@@ -217,15 +217,11 @@ void Simulation::computeContactForces() {
             wallLoads[k] = Accumulator{};
             return;
         }
-        const Real arm = g.radius - 0.5 * overlap;
-        // The sphere's material point at p = x − arm·n moves at v − arm ω × n.
-        const Vec3 relative =
-            motion[s].velocity - arm * motion[s].angularVelocity.cross(w.normal) - w.velocity;
-        const Real meanSpin = 0.5 * w.normal.dot(motion[s].angularVelocity);
-        const ContactResponse r = contactStep(w.normal, overlap, g.radius, relative, meanSpin, dt,
-                                              pairParams(w.material, material[s]), wallHistory[k]);
+        const SphereWallResponse r = sphereWallStep(
+            w.normal, overlap, g.radius, motion[s].velocity, motion[s].angularVelocity, w.velocity,
+            dt, pairParams(w.material, material[s]), wallHistory[k]);
         wallOutput[k] = ContactOutput{r.normalForce, r.sliding, overlap};
-        wallLoads[k] = Accumulator{r.force, -arm * w.normal.cross(r.force)};
+        wallLoads[k] = Accumulator{r.force, r.torque};
     });
 
     computeMeshContactForces();

@@ -133,13 +133,18 @@ void Simulation::buildMeshContacts(std::span<const Real> moved) {
     std::vector<std::vector<MeshCandidate>> found(static_cast<std::size_t>(threads));
     std::vector<MeshScratch> scratch(static_cast<std::size_t>(threads));
     TriangleGrid grid;
+    const std::int64_t nBodies = std::int64_t(m_bodies.size());
     for (std::size_t m = 0; m < m_meshes.size(); ++m) {
         grid.build(m_meshes[m].mesh);
-        parallelFor(threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
+        // Dynamic: only the bodies near the mesh have work (at a static half each, one thread
+        // waited for the other a fifth of the time; perf, session 24), and the candidates are
+        // sorted below, so who found them does not matter.
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1)
+        for (std::int64_t i = 0; i < nBodies; ++i) {
             const std::size_t thread = std::size_t(omp_get_thread_num());
             const Real margin = skin + (moved.empty() ? 0 : moved[std::size_t(i)]);
             appendMeshCandidates(m, grid, i, margin, scratch[thread], found[thread]);
-        });
+        }
     }
     std::vector<MeshCandidate> candidates;
     std::size_t total = 0;
@@ -150,7 +155,7 @@ void Simulation::buildMeshContacts(std::span<const Real> moved) {
         candidates.insert(candidates.end(), f.begin(), f.end());
     // Sorted, so the groups and their lists never depend on how the threads found them.
     std::sort(candidates.begin(), candidates.end());
-    m_meshContacts.rebuild(candidates, m_spheres.size());
+    m_meshContacts.rebuild(candidates, m_spheres.body);
     for (MeshWall& wall : m_meshes) {
         wall.verticesAtBuild = wall.mesh.vertices;
         wall.displacementSinceBuild = 0;
@@ -177,8 +182,8 @@ void Simulation::computeMeshContactForces() {
         for (std::int32_t group = m_meshContacts.chunkBegin(chunk); group < end; ++group) {
             const SphereId s = m_meshContacts.sphere(group);
             const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
-            if (m_spheres.body[std::size_t(s)] != body) {
-                body = m_spheres.body[std::size_t(s)];
+            if (m_meshContacts.body(group) != body) {
+                body = m_meshContacts.body(group);
                 bodyTravel = std::sqrt(m_squaredTravel[std::size_t(body)]);
             }
             // Out of reach of every candidate since the search: no contact, and the narrow
@@ -196,7 +201,10 @@ void Simulation::computeMeshContactForces() {
             }
             const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
             const SphereMotion& motion = m_spheres.motion[std::size_t(s)];
-            const PairParams& pair = pairParams(wall.material, m_spheres.material[std::size_t(s)]);
+            // A material looked up by sphere would miss the cache like the body did.
+            const PairParams& pair = pairParams(
+                wall.material, m_uniformSphereMaterial >= 0 ? m_uniformSphereMaterial
+                                                            : m_spheres.material[std::size_t(s)]);
             geometry.clear();
             sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius, candidates,
                                geometry);
@@ -217,22 +225,18 @@ void Simulation::computeMeshContactForces() {
                     contact.barycentric[0] * wall.vertexVelocities[std::size_t(tri[0])] +
                     contact.barycentric[1] * wall.vertexVelocities[std::size_t(tri[1])] +
                     contact.barycentric[2] * wall.vertexVelocities[std::size_t(tri[2])];
-                // As for a plane (ContactStage.cpp): A is the wall, B the sphere, whose
-                // material point at p = x − arm·n moves at v − arm ω × n; R* = r.
-                const Real arm = g.radius - 0.5 * overlap;
-                const Vec3 relative =
-                    motion.velocity - arm * motion.angularVelocity.cross(n) - wallVelocity;
-                const Real meanSpin = 0.5 * n.dot(motion.angularVelocity);
+                // As for a plane (ContactStage.cpp): A is the wall, B the sphere.
                 ShearHistory history =
                     source[j] >= 0 ? previous[std::size_t(source[j])].history : ShearHistory{};
-                const ContactResponse r =
-                    contactStep(n, overlap, g.radius, relative, meanSpin, dt, pair, history);
+                const SphereWallResponse r =
+                    sphereWallStep(n, overlap, g.radius, motion.velocity, motion.angularVelocity,
+                                   wallVelocity, dt, pair, history);
                 m_meshContacts.appendContact(
                     group, MeshWallContact{n, contact.barycentric, r.force, history,
                                            ContactOutput{r.normalForce, r.sliding, overlap},
                                            contact.triangle});
                 load.force += r.force;
-                load.torque -= arm * n.cross(r.force);
+                load.torque += r.torque;
             }
             m_meshContacts.closeGroup(group, load);
             meshForces[std::size_t(m_meshContacts.mesh(group))] -= load.force;

@@ -142,7 +142,7 @@ void Simulation::rebuildFastBodyWallCandidates(std::span<const std::int32_t> fas
             appendMeshCandidates(m, grid, i, margin, scratch, candidates);
     }
     std::sort(candidates.begin(), candidates.end());
-    m_meshContacts.rebuild(candidates, m_spheres.size());
+    m_meshContacts.rebuild(candidates, m_spheres.body);
 }
 
 } // namespace abrade

@@ -29,7 +29,8 @@ static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore
 static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
 // MeshContactList's clearances are not saved: refill leaves them unknown (no group skipped
 // until the next search), which changes the cost of the steps after a resume, not their results.
-static_assert(sizeof(MeshContactList) == 9 * sizeof(std::vector<Real>), "MeshContactList changed");
+// Nor are its groups' bodies, which refill takes from the spheres'.
+static_assert(sizeof(MeshContactList) == 10 * sizeof(std::vector<Real>), "MeshContactList changed");
 #if defined(__GLIBCXX__) && defined(__x86_64__)
 static_assert(sizeof(SimulationSettings) == 88, "SimulationSettings changed");
 static_assert(sizeof(Material) == 72, "Material changed");
@@ -39,7 +40,7 @@ static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
 // Not saved: the damping-work tracking (an output choice) and its per-body scratch, the
 // member boxes, measured before every search, the mesh chunks' forces, written and read
 // within a step, and the contact members' body-frame centres, copied by indexContacts.
-static_assert(sizeof(Simulation) == 1976, "Simulation changed");
+static_assert(sizeof(Simulation) == 2000, "Simulation changed");
 #endif
 
 namespace {
@@ -204,13 +205,14 @@ MeshContactArrays arraysOf(const MeshContactList& list) {
 /// groups and candidates come out as the build made them (rebuild of the same sorted
 /// candidates); the contacts and loads as the last step left them (the calls that step made,
 /// in group order), and the rest is scratch the next step overwrites before reading.
-void refill(MeshContactList& list, const MeshContactArrays& m, std::size_t nSpheres) {
+void refill(MeshContactList& list, const MeshContactArrays& m,
+            std::span<const BodyId> sphereBodies) {
     std::vector<MeshCandidate> sorted;
     std::size_t next = 0;
     for (std::size_t g = 0; g < m.keys.size(); ++g)
         for (std::int32_t k = 0; k < m.candidateCount[g]; ++k)
             sorted.push_back({m.keys[g], m.candidates[next++]});
-    list.rebuild(sorted, nSpheres);
+    list.rebuild(sorted, sphereBodies);
     next = 0;
     for (std::size_t g = 0; g < m.keys.size(); ++g) {
         for (std::int32_t k = 0; k < m.contactCount[g]; ++k, ++next)
@@ -424,7 +426,7 @@ Simulation Simulation::restore(const CheckpointReader& checkpoint, int threads) 
     // itself) and splits the keys into first and second, as the build did.
     for (ContactSet* set : {&sim.m_sphereContacts, &sim.m_wallContacts})
         set->rebuild(std::vector<std::uint64_t>(set->keys));
-    refill(sim.m_meshContacts, meshArrays, sim.m_spheres.size());
+    refill(sim.m_meshContacts, meshArrays, sim.m_spheres.body);
     sim.indexContacts();
     sim.measureTravelSinceSearch(); // as the Verlet test at the end of the saved step did
     return sim;

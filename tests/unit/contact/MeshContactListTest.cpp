@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 namespace abrade {
@@ -94,18 +95,24 @@ TEST(MeshContactHistory, TiesGoToTheFirstNewContact) {
 }
 
 // Candidates of three groups: sphere 0 with meshes 0 and 1, sphere 2 with mesh 0.
+// The bodies of spheres 0-3: spheres 0 and 1 are one clump, 2 and 3 another.
+const std::vector<BodyId> kSomeBodies{0, 0, 1, 1};
+
 std::vector<MeshCandidate> someCandidates() {
     return {{pairKey(0, 0), 3}, {pairKey(0, 0), 5}, {pairKey(0, 1), 1}, {pairKey(2, 0), 0}};
 }
 
 TEST(MeshContactList, RebuildGroupsCandidatesBySphereAndMesh) {
     MeshContactList list;
-    list.rebuild(someCandidates(), 4);
+    list.rebuild(someCandidates(), kSomeBodies);
     ASSERT_EQ(list.groupCount(), 3);
     EXPECT_EQ(list.sphere(0), 0);
     EXPECT_EQ(list.mesh(0), 0);
     EXPECT_EQ(list.mesh(1), 1);
     EXPECT_EQ(list.sphere(2), 2);
+    EXPECT_EQ(list.body(0), 0);
+    EXPECT_EQ(list.body(1), 0);
+    EXPECT_EQ(list.body(2), 1);
     EXPECT_EQ(std::vector<std::int32_t>(list.candidates(0).begin(), list.candidates(0).end()),
               (std::vector<std::int32_t>{3, 5}));
     EXPECT_EQ(list.candidates(1).size(), 1u);
@@ -137,7 +144,7 @@ void writeStep(MeshContactList& list) {
 
 TEST(MeshContactList, ContactsOfAStepBecomeThePreviousOfTheNext) {
     MeshContactList list;
-    list.rebuild(someCandidates(), 4);
+    list.rebuild(someCandidates(), kSomeBodies);
     writeStep(list);
     ASSERT_EQ(list.contacts(1).size(), 2u);
     EXPECT_EQ(list.contacts(1)[1].history.shearForce.x(), 11);
@@ -160,11 +167,13 @@ TEST(MeshContactList, HistorySurvivesARebuildByKey) {
         if (s % 3 != 0) after.push_back({pairKey(s, 0), s});
         if (s % 5 == 0) after.push_back({pairKey(s, 1), 0});
     }
+    std::vector<BodyId> bodies(200);
+    std::iota(bodies.begin(), bodies.end(), 0);
     MeshContactList list;
-    list.rebuild(before, 200);
+    list.rebuild(before, bodies);
     ASSERT_GT(list.chunkCount(), 2);
     writeStep(list);
-    list.rebuild(after, 200);
+    list.rebuild(after, bodies);
     for (std::int32_t g = 0; g < list.groupCount(); ++g) {
         const SphereId s = list.sphere(g);
         const std::span<const MeshWallContact> carried = list.contacts(g);
