@@ -169,45 +169,40 @@ void Simulation::computeContactForces() {
                             reinterpret_cast<Real*>(m_sphereContacts.history.data()),
                             reinterpret_cast<Real*>(m_sphereContacts.output.data()),
                             dt};
-    const std::int32_t partitions = m_partitions.count();
-
-    parallelFor(
-        m_settings.threads, partitions,
-        [&](std::int64_t p) {
-            Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
-            PairBlock block;
-            const std::int64_t end = m_partitions.endPair(p);
-            // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
-            // vectorises), then the forces of the touching pairs are scattered in order.
-            for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
-                const int count = int(std::min<std::int64_t>(kBlock, end - start));
-                if (arrays.uniformPair)
-                    lawOverBlock<true>(arrays, start, count, block);
-                else
-                    lawOverBlock<false>(arrays, start, count, block);
-                for (int i = 0; i < count; ++i) {
-                    if (block.touching[i] == 0) continue;
-                    const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
-                    const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
-                    Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
-                    Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
-                    accA.force -= f;
-                    accA.torque -= block.armA[i] * nf;
-                    accB.force += f;
-                    accB.torque -= block.armB[i] * nf;
-                }
+    // The three kinds of contact in one team: none reads what another writes.
+    const auto pairPartition = [&](std::int64_t p) {
+        Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
+        PairBlock block;
+        const std::int64_t end = m_partitions.endPair(p);
+        // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
+        // vectorises), then the forces of the touching pairs are scattered in order.
+        for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
+            const int count = int(std::min<std::int64_t>(kBlock, end - start));
+            if (arrays.uniformPair)
+                lawOverBlock<true>(arrays, start, count, block);
+            else
+                lawOverBlock<false>(arrays, start, count, block);
+            for (int i = 0; i < count; ++i) {
+                if (block.touching[i] == 0) continue;
+                const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
+                const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
+                Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
+                Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
+                accA.force -= f;
+                accA.torque -= block.armA[i] * nf;
+                accB.force += f;
+                accB.torque -= block.armB[i] * nf;
             }
-        },
-        /*serialBelow=*/2);
+        }
+    };
 
     // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
-    const std::int64_t wallPairs = std::int64_t(m_wallContacts.size());
     const PlaneWall* planes = m_planes.data();
     const std::uint64_t* wallKeys = m_wallContacts.keys.data();
     ShearHistory* wallHistory = m_wallContacts.history.data();
     ContactOutput* wallOutput = m_wallContacts.output.data();
     Accumulator* wallLoads = m_wallLoads.data();
-    parallelFor(m_settings.threads, wallPairs, [&](std::int64_t k) {
+    const auto planeContact = [&](std::int64_t k) {
         const std::int32_t s = keyFirst(wallKeys[k]);
         const PlaneWall& w = planes[keySecond(wallKeys[k])];
         const SphereGeometry& g = geometry[s];
@@ -222,9 +217,14 @@ void Simulation::computeContactForces() {
             dt, pairParams(w.material, material[s]), wallHistory[k]);
         wallOutput[k] = ContactOutput{r.normalForce, r.sliding, overlap};
         wallLoads[k] = Accumulator{r.force, r.torque};
-    });
+    };
 
-    computeMeshContactForces();
+    beginMeshContacts();
+    // A partition of pairs and a chunk of 64 mesh groups are each worth a thread.
+    parallelLoops(m_settings.threads, Loop{m_partitions.count(), pairPartition, 2},
+                  Loop{std::int64_t(m_wallContacts.size()), planeContact},
+                  Loop{m_meshContacts.chunkCount(),
+                       [this](std::int64_t c) { computeMeshChunk(std::int32_t(c)); }, 2});
 }
 
 void Simulation::reduceForces() {
@@ -242,7 +242,7 @@ void Simulation::reduceForces() {
         m_meshContacts.addSphereLoads(s, acc);
         return acc;
     };
-    parallelFor(m_settings.threads, nActive, [&](std::int64_t k) {
+    const auto bodyLoads = [&](std::int64_t k) {
         const BodyId b = m_activeBodies[k];
         if (m_bodies.isLoneSphere[b]) {
             // Its one member, at its centre: no lever arm.
@@ -262,14 +262,20 @@ void Simulation::reduceForces() {
         }
         m_bodies.contactForce[b] = force;
         m_bodies.contactTorque[b] = torque;
-    });
+    };
+    // The bodies' loads and the mesh vertices' in one team: a range of vertices per thread
+    // (sumMeshVertexForces), so that sums keep their order for any number of threads.
+    const int threads = m_settings.threads;
+    parallelLoops(threads, Loop{nActive, bodyLoads},
+                  Loop{m_meshes.empty() ? 0 : std::int64_t(threads),
+                       [&](std::int64_t part) { sumMeshVertexForces(part, threads); }, 2});
 
     // Walls: few of them, summed serially in key order.
     for (PlaneWall& w : m_planes)
         w.force.setZero();
     for (std::size_t k = 0; k < m_wallContacts.size(); ++k)
         m_planes[keySecond(m_wallContacts.keys[k])].force -= wallLoads[k].force;
-    reduceMeshForces();
+    sumMeshForces();
 }
 
 } // namespace abrade

@@ -100,17 +100,20 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         if (g.radius == 0) continue; // merged into its parent by wear
         const Real reach = g.radius + margin;
         const Real px = g.position.x(), py = g.position.y(), pz = g.position.z();
-        bool any = false;
-#pragma omp simd reduction(|| : any)
+        // Both tests in full for every triangle (& rather than &&), so that the loop has no
+        // branch and vectorises: with && GCC made it a scalar loop with a jump per triangle,
+        // 60% of the search's time (perf, session 24).
+        int closeCount = 0;
+#pragma omp simd reduction(+ : closeCount)
         for (std::size_t k = 0; k < nt; ++k) {
             const Real dx = px - cx[k], dy = py - cy[k], dz = pz - cz[k];
             const Real bound = reach + rt[k];
-            const bool close = dx * dx + dy * dy + dz * dz < bound * bound &&
-                               std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach;
+            const bool close = (dx * dx + dy * dy + dz * dz < bound * bound) &
+                               (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach);
             near[k] = close;
-            any = any || close;
+            closeCount += close;
         }
-        if (!any) continue;
+        if (closeCount == 0) continue;
         for (std::size_t k = 0; k < nt; ++k) {
             if (!near[k]) continue;
             const std::int32_t t = triangles[k];
@@ -163,135 +166,126 @@ void Simulation::buildMeshContacts(std::span<const Real> moved) {
     }
 }
 
-void Simulation::computeMeshContactForces() {
-    using Accumulator = MeshContactList::Accumulator;
-    const Real dt = m_dt;
+void Simulation::beginMeshContacts() {
     m_meshContacts.beginStep();
-    const std::size_t nMeshes = m_meshes.size();
-    m_meshChunkForces.assign(std::size_t(m_meshContacts.chunkCount()) * nMeshes, Vec3::Zero());
-    if (m_meshContacts.chunkCount() == 0) return; // no parallel region for nothing
-    parallelFor(m_settings.threads, m_meshContacts.chunkCount(), [&](std::int64_t c) {
-        const std::int32_t chunk = std::int32_t(c);
-        std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
-        std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
-        Vec3* meshForces = m_meshChunkForces.data() + std::size_t(chunk) * nMeshes;
-        std::int32_t lowestVertex = std::numeric_limits<std::int32_t>::max(), highestVertex = -1;
-        BodyId body = -1;
-        Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
-        const std::int32_t end = m_meshContacts.chunkEnd(chunk);
-        for (std::int32_t group = m_meshContacts.chunkBegin(chunk); group < end; ++group) {
-            const SphereId s = m_meshContacts.sphere(group);
-            const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
-            if (m_meshContacts.body(group) != body) {
-                body = m_meshContacts.body(group);
-                bodyTravel = std::sqrt(m_squaredTravel[std::size_t(body)]);
-            }
-            // Out of reach of every candidate since the search: no contact, and the narrow
-            // phase would find none (docs/engine.md, "Mesh walls"). A point of a triangle
-            // has moved at most as far as the farthest of its corners.
-            const std::span<const std::int32_t> candidates = m_meshContacts.candidates(group);
-            Real meshTravel2 = 0;
-            for (const std::int32_t t : candidates)
-                for (const std::int32_t v : wall.mesh.triangles[std::size_t(t)])
-                    meshTravel2 =
-                        std::max(meshTravel2, wall.squaredTravelSinceBuild[std::size_t(v)]);
-            if (m_meshContacts.clearance(group) > bodyTravel + std::sqrt(meshTravel2)) {
-                m_meshContacts.closeGroup(group, Accumulator{});
-                continue;
-            }
-            const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
-            const SphereMotion& motion = m_spheres.motion[std::size_t(s)];
-            // A material looked up by sphere would miss the cache like the body did.
-            const PairParams& pair = pairParams(
-                wall.material, m_uniformSphereMaterial >= 0 ? m_uniformSphereMaterial
-                                                            : m_spheres.material[std::size_t(s)]);
-            geometry.clear();
-            sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius, candidates,
-                               geometry);
-            const std::span<const MeshWallContact> previous =
-                m_meshContacts.previousContacts(group);
-            matchContactHistory(previous, geometry, source);
-            Accumulator load;
-            for (std::size_t j = 0; j < geometry.size(); ++j) {
-                const MeshContact& contact = geometry[j];
-                const Vec3& n = contact.normal;
-                const Real overlap = contact.overlap;
-                // The wall's material point moves with the barycentric interpolation of its
-                // triangle's vertex velocities.
-                const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
-                lowestVertex = std::min({lowestVertex, tri[0], tri[1], tri[2]});
-                highestVertex = std::max({highestVertex, tri[0], tri[1], tri[2]});
-                const Vec3 wallVelocity =
-                    contact.barycentric[0] * wall.vertexVelocities[std::size_t(tri[0])] +
-                    contact.barycentric[1] * wall.vertexVelocities[std::size_t(tri[1])] +
-                    contact.barycentric[2] * wall.vertexVelocities[std::size_t(tri[2])];
-                // As for a plane (ContactStage.cpp): A is the wall, B the sphere.
-                ShearHistory history =
-                    source[j] >= 0 ? previous[std::size_t(source[j])].history : ShearHistory{};
-                const SphereWallResponse r =
-                    sphereWallStep(n, overlap, g.radius, motion.velocity, motion.angularVelocity,
-                                   wallVelocity, dt, pair, history);
-                m_meshContacts.appendContact(
-                    group, MeshWallContact{n, contact.barycentric, r.force, history,
-                                           ContactOutput{r.normalForce, r.sliding, overlap},
-                                           contact.triangle});
-                load.force += r.force;
-                load.torque += r.torque;
-            }
-            m_meshContacts.closeGroup(group, load);
-            meshForces[std::size_t(m_meshContacts.mesh(group))] -= load.force;
-        }
-        m_meshContacts.setChunkVertices(chunk, lowestVertex, highestVertex);
-    },
-    /*serialBelow=*/2); // a chunk of 64 groups is worth a thread
+    m_meshChunkForces.assign(std::size_t(m_meshContacts.chunkCount()) * m_meshes.size(),
+                             Vec3::Zero());
 }
 
-void Simulation::reduceMeshForces() {
-    if (m_meshes.empty()) return; // no team of threads for nothing
+void Simulation::computeMeshChunk(std::int32_t chunk) {
+    using Accumulator = MeshContactList::Accumulator;
+    const Real dt = m_dt;
+    const std::size_t nMeshes = m_meshes.size();
+    std::vector<MeshContact>& geometry = m_meshContacts.geometryScratch(chunk);
+    std::vector<std::int32_t>& source = m_meshContacts.sourceScratch(chunk);
+    Vec3* meshForces = m_meshChunkForces.data() + std::size_t(chunk) * nMeshes;
+    std::int32_t lowestVertex = std::numeric_limits<std::int32_t>::max(), highestVertex = -1;
+    BodyId body = -1;
+    Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
+    const std::int32_t end = m_meshContacts.chunkEnd(chunk);
+    for (std::int32_t group = m_meshContacts.chunkBegin(chunk); group < end; ++group) {
+        const SphereId s = m_meshContacts.sphere(group);
+        const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+        if (m_meshContacts.body(group) != body) {
+            body = m_meshContacts.body(group);
+            bodyTravel = std::sqrt(m_squaredTravel[std::size_t(body)]);
+        }
+        // Out of reach of every candidate since the search: no contact, and the narrow
+        // phase would find none (docs/engine.md, "Mesh walls"). A point of a triangle
+        // has moved at most as far as the farthest of its corners.
+        const std::span<const std::int32_t> candidates = m_meshContacts.candidates(group);
+        Real meshTravel2 = 0;
+        for (const std::int32_t t : candidates)
+            for (const std::int32_t v : wall.mesh.triangles[std::size_t(t)])
+                meshTravel2 = std::max(meshTravel2, wall.squaredTravelSinceBuild[std::size_t(v)]);
+        if (m_meshContacts.clearance(group) > bodyTravel + std::sqrt(meshTravel2)) {
+            m_meshContacts.closeGroup(group, Accumulator{});
+            continue;
+        }
+        const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
+        const SphereMotion& motion = m_spheres.motion[std::size_t(s)];
+        // A material looked up by sphere would miss the cache like the body did.
+        const PairParams& pair = pairParams(
+            wall.material, m_uniformSphereMaterial >= 0 ? m_uniformSphereMaterial
+                                                        : m_spheres.material[std::size_t(s)]);
+        geometry.clear();
+        sphereMeshContacts(wall.mesh, wall.topology, g.position, g.radius, candidates, geometry);
+        const std::span<const MeshWallContact> previous = m_meshContacts.previousContacts(group);
+        matchContactHistory(previous, geometry, source);
+        Accumulator load;
+        for (std::size_t j = 0; j < geometry.size(); ++j) {
+            const MeshContact& contact = geometry[j];
+            const Vec3& n = contact.normal;
+            const Real overlap = contact.overlap;
+            // The wall's material point moves with the barycentric interpolation of its
+            // triangle's vertex velocities.
+            const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
+            lowestVertex = std::min({lowestVertex, tri[0], tri[1], tri[2]});
+            highestVertex = std::max({highestVertex, tri[0], tri[1], tri[2]});
+            const Vec3 wallVelocity =
+                contact.barycentric[0] * wall.vertexVelocities[std::size_t(tri[0])] +
+                contact.barycentric[1] * wall.vertexVelocities[std::size_t(tri[1])] +
+                contact.barycentric[2] * wall.vertexVelocities[std::size_t(tri[2])];
+            // As for a plane (ContactStage.cpp): A is the wall, B the sphere.
+            ShearHistory history =
+                source[j] >= 0 ? previous[std::size_t(source[j])].history : ShearHistory{};
+            const SphereWallResponse r =
+                sphereWallStep(n, overlap, g.radius, motion.velocity, motion.angularVelocity,
+                               wallVelocity, dt, pair, history);
+            m_meshContacts.appendContact(
+                group, MeshWallContact{n, contact.barycentric, r.force, history,
+                                       ContactOutput{r.normalForce, r.sliding, overlap},
+                                       contact.triangle});
+            load.force += r.force;
+            load.torque += r.torque;
+        }
+        m_meshContacts.closeGroup(group, load);
+        meshForces[std::size_t(m_meshContacts.mesh(group))] -= load.force;
+    }
+    m_meshContacts.setChunkVertices(chunk, lowestVertex, highestVertex);
+}
+
+void Simulation::sumMeshForces() {
     // The totals from the chunks' sums, in chunk order.
     const std::size_t nMeshes = m_meshes.size();
     for (MeshWall& wall : m_meshes)
         wall.force.setZero();
     for (std::size_t k = 0; k < m_meshChunkForces.size(); ++k)
         m_meshes[k % nMeshes].force += m_meshChunkForces[k];
-    // The vertex loads: each thread sums one range of every mesh's vertices, from the chunks
-    // whose contacts reach into it, so that every vertex gets its contacts' shares in group
-    // order for any thread count. Groups follow the bodies and the membrane's vertices its
-    // rows, both bottom to top, so a thread mostly reads the contacts it wrote itself.
-    const int threads = m_settings.threads;
+}
+
+void Simulation::sumMeshVertexForces(std::int64_t part, std::int64_t parts) {
+    // Each part sums one range of every mesh's vertices, from the chunks whose contacts reach
+    // into it, so that every vertex gets its contacts' shares in group order for any number of
+    // parts. Groups follow the bodies and the membrane's vertices its rows, both bottom to top,
+    // so a thread mostly reads the contacts it wrote itself.
+    const auto rangeOf = [&](const MeshWall& wall) {
+        return partRange(std::int64_t(wall.vertexForces.size()), part, parts);
+    };
+    std::int32_t low = std::numeric_limits<std::int32_t>::max(), high = 0;
+    for (MeshWall& wall : m_meshes) {
+        const auto [lo, hi] = rangeOf(wall);
+        std::fill(wall.vertexForces.begin() + lo, wall.vertexForces.begin() + hi, Vec3::Zero());
+        low = std::min(low, lo);
+        high = std::max(high, hi);
+    }
     const std::int32_t chunks = m_meshContacts.chunkCount();
-    parallelFor(
-        threads, threads,
-        [&](std::int64_t part) {
-            const auto rangeOf = [&](const MeshWall& wall) {
-                return partRange(std::int64_t(wall.vertexForces.size()), part, threads);
-            };
-            std::int32_t low = std::numeric_limits<std::int32_t>::max(), high = 0;
-            for (MeshWall& wall : m_meshes) {
-                const auto [lo, hi] = rangeOf(wall);
-                std::fill(wall.vertexForces.begin() + lo, wall.vertexForces.begin() + hi,
-                          Vec3::Zero());
-                low = std::min(low, lo);
-                high = std::max(high, hi);
+    for (std::int32_t c = 0; c < chunks; ++c) {
+        const auto [lowest, highest] = m_meshContacts.chunkVertices(c);
+        if (highest < low || lowest >= high) continue;
+        const std::int32_t end = m_meshContacts.chunkEnd(c);
+        for (std::int32_t group = m_meshContacts.chunkBegin(c); group < end; ++group) {
+            MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+            const auto [lo, hi] = rangeOf(wall);
+            for (const MeshWallContact& contact : m_meshContacts.contacts(group)) {
+                const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
+                for (int k = 0; k < 3; ++k)
+                    if (tri[k] >= lo && tri[k] < hi)
+                        wall.vertexForces[std::size_t(tri[k])] -=
+                            contact.barycentric[k] * contact.force;
             }
-            for (std::int32_t c = 0; c < chunks; ++c) {
-                const auto [lowest, highest] = m_meshContacts.chunkVertices(c);
-                if (highest < low || lowest >= high) continue;
-                const std::int32_t end = m_meshContacts.chunkEnd(c);
-                for (std::int32_t group = m_meshContacts.chunkBegin(c); group < end; ++group) {
-                    MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
-                    const auto [lo, hi] = rangeOf(wall);
-                    for (const MeshWallContact& contact : m_meshContacts.contacts(group)) {
-                        const auto& tri = wall.mesh.triangles[std::size_t(contact.triangle)];
-                        for (int k = 0; k < 3; ++k)
-                            if (tri[k] >= lo && tri[k] < hi)
-                                wall.vertexForces[std::size_t(tri[k])] -=
-                                    contact.barycentric[k] * contact.force;
-                    }
-                }
-            }
-        },
-        /*serialBelow=*/2);
+        }
+    }
 }
 
 void Simulation::moveMeshWalls() {

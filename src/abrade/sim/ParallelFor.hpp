@@ -31,6 +31,43 @@ void parallelFor(int threads, std::int64_t n, Body&& body,
         body(i);
 }
 
+/// One loop of parallelLoops: body(i) for every i in [0, n), worth a team of threads from
+/// serialBelow items on (as for parallelFor).
+template <class Body> struct Loop {
+    std::int64_t n;
+    Body body;
+    std::int64_t serialBelow = kSerialBelow;
+};
+template <class Body> Loop(std::int64_t, Body) -> Loop<Body>;
+template <class Body> Loop(std::int64_t, Body, std::int64_t) -> Loop<Body>;
+
+namespace detail {
+template <class Body> void runInOrder(Loop<Body>& loop) {
+    for (std::int64_t i = 0; i < loop.n; ++i)
+        loop.body(i);
+}
+// A thread's static share of one loop, within the team of parallelLoops; no barrier after it.
+template <class Body> void runShare(Loop<Body>& loop) {
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < loop.n; ++i)
+        loop.body(i);
+}
+} // namespace detail
+
+/// Independent loops (none reads what another writes) in one team: each split into static
+/// chunks as parallelFor splits it, and a thread goes on to its share of the next loop without
+/// waiting for the others, so the loops cost one team start and one barrier, and one loop's
+/// imbalance between the threads can make up for another's. In order on the calling thread
+/// when threads == 1 or no loop is worth a team.
+template <class... Bodies> void parallelLoops(int threads, Loop<Bodies>... loops) {
+    if (threads == 1 || ((loops.n < loops.serialBelow) && ...)) {
+        (detail::runInOrder(loops), ...);
+        return;
+    }
+#pragma omp parallel num_threads(threads)
+    { (detail::runShare(loops), ...); }
+}
+
 /// Part `part` of `parts` of the items [0, n): the range a loop over the parts gives each thread
 /// when it sums into items in ranges (each item's sum then in an order of its own).
 inline std::array<std::int32_t, 2> partRange(std::int64_t n, std::int64_t part,

@@ -271,8 +271,15 @@ private:
     void appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid, std::int64_t body,
                               Real margin, MeshScratch& scratch,
                               std::vector<MeshCandidate>& out) const;
-    void computeMeshContactForces();
-    void reduceMeshForces();
+    /// Starts the mesh contacts of a step (serial): the last step's contacts become the
+    /// previous ones, and the chunks' forces are cleared.
+    void beginMeshContacts();
+    /// The mesh contacts of one chunk of (sphere, mesh) groups: narrow phase and law.
+    void computeMeshChunk(std::int32_t chunk);
+    /// The mesh totals (serial) and the loads on the mesh vertices, one range of vertices of
+    /// every mesh per part of `parts`.
+    void sumMeshForces();
+    void sumMeshVertexForces(std::int64_t part, std::int64_t parts);
     void moveMeshWalls();
     Real maxMeshDisplacementSinceBuild() const;
     void addMeshContactStiffness(std::vector<Real>& stiffness, std::vector<Real>& rotational) const;
