@@ -30,49 +30,59 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
     const int threads = sim.settings().threads;
     const std::int64_t nVertices = std::int64_t(x.size());
-    // The passes over facets, vertices and contacts run on the step's threads, each sum in
-    // an order that does not depend on their number.
-    const std::size_t nTriangles = wall.mesh.triangles.size();
-    m_facetThirds.resize(nTriangles);
-    parallelFor(threads, std::int64_t(nTriangles), [&](std::int64_t t) {
-        // cylinderMesh orients its triangles with the right-hand normal outward.
-        const auto& tri = wall.mesh.triangles[std::size_t(t)];
-        m_facetThirds[std::size_t(t)] = (x[tri[1]] - x[tri[0]]).cross(x[tri[2]] - x[tri[0]]) / 6;
-    });
-    m_areaVectors.resize(x.size());
-    m_normals.resize(x.size());
-    parallelFor(threads, nVertices, [&](std::int64_t v) {
-        // Gathered in ascending triangle order (MeshTopology::vertexTriangles).
-        Vec3 area = Vec3::Zero();
-        for (const std::int32_t t : wall.topology.vertexTriangles(std::int32_t(v)))
-            area += m_facetThirds[std::size_t(t)];
-        m_areaVectors[std::size_t(v)] = area;
-        m_normals[std::size_t(v)] = area.normalized();
-    });
-    // Each vertex's stiffness k_v = Σ w² k_n and the normal speed u_v of the particle surface
-    // at its contacts, weighted alike, in two passes: each contact's shares (the costly part,
-    // whose reads of the contacts and their bodies miss the cache), then the sums in group
-    // order.
+    const std::int64_t nTriangles = std::int64_t(wall.mesh.triangles.size());
     const MeshContactList& contacts = sim.meshContacts();
     const std::int32_t groups = contacts.groupCount();
-    m_firstShare.resize(std::size_t(groups) + 1);
-    m_firstShare[0] = 0;
-    for (std::int32_t g = 0; g < groups; ++g) {
-        const bool membrane = contacts.mesh(g) == m_cell.membrane;
-        m_firstShare[std::size_t(g) + 1] =
-            m_firstShare[std::size_t(g)] + (membrane ? contacts.contacts(g).size() : 0);
-    }
-    m_shares.resize(m_firstShare.back());
-    const BodyStore& bodies = sim.bodies();
-    // By chunk of groups, noting the lowest and highest vertex each chunk's shares reach.
     const std::int32_t chunks = contacts.chunkCount();
+    const BodyStore& bodies = sim.bodies();
+    m_facetThirds.resize(std::size_t(nTriangles));
+    m_areaVectors.resize(x.size());
+    m_normals.resize(x.size());
+    m_firstShare.resize(std::size_t(groups) + 1);
     m_chunkVertices.resize(std::size_t(chunks));
-    parallelFor(
-        threads, chunks,
-        [&](std::int64_t chunk) {
+    m_stiffness.resize(x.size());
+    m_followSpeed.resize(x.size());
+    // The passes over facets, vertices, contacts and vertex ranges, each sum in an order that
+    // does not depend on the number of threads, in one team: a team start cost more than some
+    // of the passes (perf, session 24), so the passes are its static loops, each ending in a
+    // barrier where the next needs the last one's results.
+    const auto passes = [&]() {
+    // Where each group's contact shares start (one thread, while the others measure facets).
+#pragma omp single nowait
+        {
+            m_firstShare[0] = 0;
+            for (std::int32_t g = 0; g < groups; ++g) {
+                const bool membrane = contacts.mesh(g) == m_cell.membrane;
+                m_firstShare[std::size_t(g) + 1] =
+                    m_firstShare[std::size_t(g)] + (membrane ? contacts.contacts(g).size() : 0);
+            }
+            m_shares.resize(m_firstShare.back());
+        }
+#pragma omp for schedule(static)
+        for (std::int64_t t = 0; t < nTriangles; ++t) {
+            // cylinderMesh orients its triangles with the right-hand normal outward.
+            const auto& tri = wall.mesh.triangles[std::size_t(t)];
+            m_facetThirds[std::size_t(t)] =
+                (x[tri[1]] - x[tri[0]]).cross(x[tri[2]] - x[tri[0]]) / 6;
+        }
+#pragma omp for schedule(static)
+        for (std::int64_t v = 0; v < nVertices; ++v) {
+            // Gathered in ascending triangle order (MeshTopology::vertexTriangles).
+            Vec3 area = Vec3::Zero();
+            for (const std::int32_t t : wall.topology.vertexTriangles(std::int32_t(v)))
+                area += m_facetThirds[std::size_t(t)];
+            m_areaVectors[std::size_t(v)] = area;
+            m_normals[std::size_t(v)] = area.normalized();
+        }
+        // Each vertex's stiffness k_v = Σ w² k_n and the normal speed u_v of the particle
+        // surface at its contacts, weighted alike: each contact's shares (the costly part,
+        // whose reads of the contacts and their bodies miss the cache), by chunk of groups,
+        // noting the lowest and highest vertex each chunk's shares reach ...
+#pragma omp for schedule(static)
+        for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {
             std::int32_t lowest = std::numeric_limits<std::int32_t>::max(), highest = -1;
-            const std::int32_t end = contacts.chunkEnd(std::int32_t(chunk));
-            for (std::int32_t g = contacts.chunkBegin(std::int32_t(chunk)); g < end; ++g) {
+            const std::int32_t end = contacts.chunkEnd(chunk);
+            for (std::int32_t g = contacts.chunkBegin(chunk); g < end; ++g) {
                 if (contacts.mesh(g) != m_cell.membrane) continue;
                 const BodyId b = contacts.body(g);
                 ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
@@ -96,16 +106,13 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
                 }
             }
             m_chunkVertices[std::size_t(chunk)] = {lowest, highest};
-        },
-        /*serialBelow=*/2);
-    m_stiffness.resize(x.size());
-    m_followSpeed.resize(x.size());
-    // One range of vertices per thread, from the chunks whose shares reach into it, so each
-    // vertex's sum is in share order whatever the number of threads (and a thread mostly
-    // reads the shares it wrote: chunks follow the bodies, vertices the rows).
-    parallelFor(
-        threads, threads,
-        [&](std::int64_t part) {
+        }
+        // ... then the sums in group order: one range of vertices per part, from the chunks
+        // whose shares reach into it, so each vertex's sum is in share order whatever the
+        // number of threads (and a thread mostly reads the shares it wrote: chunks follow the
+        // bodies, vertices the rows).
+#pragma omp for schedule(static)
+        for (std::int64_t part = 0; part < threads; ++part) {
             const auto [lo, hi] = partRange(nVertices, part, threads);
             std::fill(m_stiffness.begin() + lo, m_stiffness.begin() + hi, 0);
             std::fill(m_followSpeed.begin() + lo, m_followSpeed.begin() + hi, 0);
@@ -125,8 +132,16 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
             for (std::int32_t v = lo; v < hi; ++v)
                 if (m_stiffness[std::size_t(v)] > 0)
                     m_followSpeed[std::size_t(v)] /= m_stiffness[std::size_t(v)];
-        },
-        /*serialBelow=*/2);
+        }
+    };
+    // One thread: the same passes, the worksharing constructs then binding to a team of one
+    // without starting one (ParallelFor.hpp).
+    if (threads == 1) {
+        passes();
+        return;
+    }
+#pragma omp parallel num_threads(threads)
+    passes();
 }
 
 std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
