@@ -25,7 +25,7 @@ Real clamp(Real value, Real cap) {
 MembraneServo::MembraneServo(const TriaxialCell& cell, const ServoSettings& settings)
     : m_cell(cell), m_settings(settings) {}
 
-void MembraneServo::updateGeometry(const Simulation& sim) {
+void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* drive) {
     const auto x = sim.meshVertices(m_cell.membrane);
     const MeshWall& wall = sim.meshes()[std::size_t(m_cell.membrane)];
     const int threads = sim.settings().threads;
@@ -42,6 +42,10 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
     m_chunkVertices.resize(std::size_t(chunks));
     m_stiffness.resize(x.size());
     m_followSpeed.resize(x.size());
+    if (drive) m_velocities.assign(x.size(), Vec3::Zero());
+    const auto forces = sim.meshVertexForces(m_cell.membrane);
+    const Real dt = sim.currentTimeStep();
+    const auto [firstServoed, endServoed] = servoedVertices();
     // The passes over facets, vertices, contacts and vertex ranges, each sum in an order that
     // does not depend on the number of threads, in one team: a team start cost more than some
     // of the passes (perf, session 24), so the passes are its static loops, each ending in a
@@ -133,6 +137,7 @@ void MembraneServo::updateGeometry(const Simulation& sim) {
                 if (m_stiffness[std::size_t(v)] > 0)
                     m_followSpeed[std::size_t(v)] /= m_stiffness[std::size_t(v)];
         }
+        if (drive) drivePasses(*drive, forces, dt, firstServoed, endServoed);
     };
     // One thread: the same passes, the worksharing constructs then binding to a team of one
     // without starting one (ParallelFor.hpp).
@@ -149,19 +154,15 @@ std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
     return {around, std::size_t(m_cell.rows) * around};
 }
 
-const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real pressure) {
-    updateGeometry(sim);
-    const auto forces = sim.meshVertexForces(m_cell.membrane);
-    const Real dt = sim.currentTimeStep();
-    m_velocities.assign(m_areaVectors.size(), Vec3::Zero());
-    const auto servoed = servoedVertices();
-    const std::size_t first = servoed.first, end = servoed.second;
-    parallelFor(sim.settings().threads, std::int64_t(end - first), [&](std::int64_t i) {
-        const std::size_t v = first + std::size_t(i);
+void MembraneServo::drivePasses(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
+                                std::size_t first, std::size_t end) {
+    // Static loops of updateGeometry's team, after its sums (see DriveRequest).
+#pragma omp for schedule(static)
+    for (std::size_t v = first; v < end; ++v) {
         const Vec3& n = m_normals[v];
         const Real area = m_areaVectors[v].norm();
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
-        const Real excess = forces[v].dot(n) - pressure * area;
+        const Real excess = forces[v].dot(n) - drive.pressure * area;
         // With the particles, plus the correction of the force error; inward no faster than
         // the contact speed, outward as fast as the servo asks, so the membrane gives way to
         // a bulging sample at any strain rate. The correction needs no outward cap: with
@@ -173,21 +174,23 @@ const std::vector<Vec3>& MembraneServo::velocities(const Simulation& sim, Real p
                                           -m_settings.membraneContactSpeed)
                                : -m_settings.membraneWrapSpeed;
         m_velocities[v] = speed * n;
-    });
+    }
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring
     // 0 is [0, first), ring `rows` is [end, end + first).
+#pragma omp for schedule(static)
     for (std::size_t k = 0; k < first; ++k) {
         m_velocities[k] = m_velocities[first + k];
         m_velocities[end + k] = m_velocities[end - first + k];
         m_velocities[k].z() = m_velocities[end + k].z() = 0;
     }
-    return m_velocities;
+#pragma omp for schedule(static)
+    for (std::size_t v = 0; v < m_velocities.size(); ++v)
+        m_velocities[v] += ringAxialVelocity(m_cell, v, drive.topSpeed);
 }
 
 void MembraneServo::drive(Simulation& sim, Real pressure, Real topSpeed) {
-    velocities(sim, pressure);
-    for (std::size_t v = 0; v < m_velocities.size(); ++v)
-        m_velocities[v] += ringAxialVelocity(m_cell, v, topSpeed);
+    const DriveRequest request{pressure, topSpeed};
+    updateGeometry(sim, &request);
     sim.setPlaneVelocity(m_cell.top, Vec3(0, 0, topSpeed));
     sim.setMeshVertexVelocities(m_cell.membrane, m_velocities);
 }

@@ -6,6 +6,7 @@
 #include "abrade/lab/TriaxialCell.hpp"
 
 #include <array>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -67,23 +68,30 @@ public:
     MembraneStress stress(const Simulation& sim);
 
 private:
-    /// The servo velocity of every membrane vertex for confining pressure `pressure` (Pa),
-    /// from the forces and contacts of the last step: along the vertex normal, magnitude
-    /// u_v + relaxation · (F_c·n − p A_v) / (k_v Δt), with u_v the normal speed of the
-    /// particles at its contacts (updateGeometry), outward when the particles push harder than
-    /// the pressure, inward no faster than membraneContactSpeed. A vertex without contacts
-    /// moves in at membraneWrapSpeed.
-    /// An end ring follows its neighbour ring radially, so the end rows stay upright
-    /// (docs/triaxial-cell.md: servoed, the top ring tucked in; clamped, its row folded).
-    const std::vector<Vec3>& velocities(const Simulation& sim, Real pressure);
+    /// What drive() asks of updateGeometry besides the geometry: the servo velocity of every
+    /// membrane vertex for confining pressure `pressure` (Pa), from the forces and contacts of
+    /// the last step, along the vertex normal, magnitude u_v + relaxation · (F_c·n − p A_v) /
+    /// (k_v Δt), with u_v the normal speed of the particles at its contacts, outward when the
+    /// particles push harder than the pressure, inward no faster than membraneContactSpeed (a
+    /// vertex without contacts moves in at membraneWrapSpeed); an end ring following its
+    /// neighbour ring radially, so the end rows stay upright (docs/triaxial-cell.md: servoed,
+    /// the top ring tucked in; clamped, its row folded); then every vertex's ring axial
+    /// velocity for a top platen at `topSpeed` added.
+    struct DriveRequest {
+        Real pressure, topSpeed;
+    };
 
     /// Each vertex's area vector and normal, its contact stiffness k_v = Σ w² k_n, and u_v,
     /// the normal speed of the particle surface at its contacts weighted alike. Followed, a
     /// membrane moving with its particles keeps their overlaps, and the servo corrects only
     /// the force error: without it the error that drives the vertex at the particles' speed,
     /// k_v u_v Δt / relaxation, was a lag of several % of p at the paper's rate
-    /// (docs/triaxial-cell.md).
-    void updateGeometry(const Simulation& sim);
+    /// (docs/triaxial-cell.md). With `drive`, then the vertex velocities into m_velocities.
+    void updateGeometry(const Simulation& sim, const DriveRequest* drive = nullptr);
+    /// The loops of `drive` (updateGeometry's team, or one thread): vertices [first, end) are
+    /// the servoed ones, `forces` the vertex forces of the last step.
+    void drivePasses(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
+                     std::size_t first, std::size_t end);
     /// The vertices the servo balances, [first, end): all but the two end rings.
     std::pair<std::size_t, std::size_t> servoedVertices() const;
 
