@@ -103,6 +103,10 @@ Real Simulation::wallTravelSinceBuild() const {
 
 void Simulation::rebuildContactsIfNeeded() {
     const auto [largest, second] = measureTravelSinceSearch();
+    rebuildIfSkinUsed(largest, second);
+}
+
+void Simulation::rebuildIfSkinUsed(Real largest, Real second) {
     const Real walls = wallTravelSinceBuild();
     // Two spheres of different bodies close their gap by at most the sum of the two largest
     // body displacements (not twice the largest: a loose stone rattling at the platens'

@@ -288,20 +288,18 @@ void Simulation::sumMeshVertexForces(std::int64_t part, std::int64_t parts) {
     }
 }
 
-void Simulation::moveMeshWalls() {
-    // On the step's threads, static halves of the vertices: about the ranges whose loads
-    // each thread sums (reduceMeshForces).
-    const Real dt = m_dt;
+void Simulation::moveMeshVertex(MeshWall& wall, std::size_t v) {
+    std::vector<Vec3>& x = wall.mesh.vertices;
+    x[v] += wall.vertexVelocities[v] * m_dt;
+    wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
+}
+
+void Simulation::measureMeshDisplacements() {
     for (MeshWall& wall : m_meshes) {
-        std::vector<Vec3>& x = wall.mesh.vertices;
-        const LargestTwo largest =
-            parallelLargestTwo(m_settings.threads, std::int64_t(x.size()), [&](std::int64_t i) {
-                const std::size_t v = std::size_t(i);
-                x[v] += wall.vertexVelocities[v] * dt;
-                wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
-                return wall.squaredTravelSinceBuild[v];
-            });
-        wall.displacementSinceBuild = std::sqrt(largest.first);
+        Real largest = 0;
+        for (const Real travel2 : wall.squaredTravelSinceBuild)
+            largest = std::max(largest, travel2);
+        wall.displacementSinceBuild = std::sqrt(largest);
     }
 }
 

@@ -124,7 +124,7 @@ inline bool stepFreeLoneSphere(BodyStore& b, SphereStore& spheres, std::int64_t 
 
 } // namespace
 
-bool Simulation::integrateBodies() {
+Simulation::MotionOutcome Simulation::moveBodies() {
     const Real dt = m_dt, alpha = m_settings.damping;
     const Real maxTravel = m_settings.maxStepTravel;
     const StepConstants constants{dt, alpha, maxTravel,
@@ -187,12 +187,43 @@ bool Simulation::integrateBodies() {
         if (mayHaveFault(b, std::size_t(i), dt, maxTravel))
             failed.store(true, std::memory_order_relaxed);
     };
-    parallelFor(m_settings.threads, n, integrate);
+    // Lone spheres were placed as they were integrated. Of a clump, only the members in some
+    // candidate contact are needed every step (in a dense sample of 200-sphere clumps, a
+    // small part of them); the others are placed when the contact list is rebuilt or when
+    // someone reads the spheres.
+    const std::int64_t nActive = std::int64_t(m_activeBodies.size());
+    const auto place = [&](std::int64_t k) {
+        if (!b.isLoneSphere[m_activeBodies[k]]) placeContactMembers(k);
+    };
+    m_squaredTravel.resize(std::size_t(n));
+    const auto travel = [&](std::int64_t i) {
+        return m_squaredTravel[std::size_t(i)] = squaredDisplacementSinceBuild(i);
+    };
+    std::int64_t meshVertices = 0;
+    for (const MeshWall& wall : m_meshes)
+        meshVertices = std::max(meshVertices, std::int64_t(wall.mesh.vertices.size()));
+    // One team: the bodies and the mesh vertices move, then the members are placed and the
+    // bodies' travels measured, which need the new positions. The mesh's static halves of its
+    // vertices are about the ranges whose loads each thread sums (sumMeshVertexForces).
+    LargestTwo largestTravel;
+    inTeam(m_settings.threads,
+           n >= kSerialBelow || nActive >= kSerialBelow || meshVertices >= kSerialBelow, [&] {
+               shareOf(n, integrate);
+               for (MeshWall& wall : m_meshes)
+                   shareOf(std::int64_t(wall.mesh.vertices.size()),
+                           [&](std::int64_t v) { moveMeshVertex(wall, std::size_t(v)); });
+               teamBarrier();
+               shareOf(nActive, place);
+               largestTwoOfShare(n, travel, largestTravel);
+           });
+    m_spheresStale = m_hasIdleMembers;
     for (PlaneWall& p : m_planes) {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
     }
-    return failed.load(std::memory_order_relaxed);
+    measureMeshDisplacements();
+    return {failed.load(std::memory_order_relaxed), std::sqrt(largestTravel.first),
+            std::sqrt(largestTravel.second)};
 }
 
 namespace {
@@ -230,18 +261,6 @@ void Simulation::placeContactMembers(std::int64_t k) {
     for (std::int32_t m = m_memberStart[k]; m < m_memberStart[k + 1]; ++m)
         placeMember(m_spheres, m_contactMembers[m], m_contactMemberLocal[m], b.position[i],
                     b.velocity[i], b.angularVelocity[i], rotation);
-}
-
-void Simulation::updateMemberSpheres() {
-    // Lone spheres were placed as they were integrated. Of a clump, only the members in some
-    // candidate contact are needed every step (in a dense sample of 200-sphere clumps, a
-    // small part of them); the others are placed when the contact list is rebuilt or when
-    // someone reads the spheres.
-    const std::int64_t n = std::int64_t(m_activeBodies.size());
-    parallelFor(m_settings.threads, n, [&](std::int64_t k) {
-        if (!m_bodies.isLoneSphere[m_activeBodies[k]]) placeContactMembers(k);
-    });
-    m_spheresStale = m_hasIdleMembers;
 }
 
 void Simulation::placeAllMembers() {

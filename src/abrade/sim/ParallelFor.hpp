@@ -6,8 +6,11 @@
 
 #include "abrade/core/Types.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cstdint>
 
 namespace abrade {
@@ -31,43 +34,6 @@ void parallelFor(int threads, std::int64_t n, Body&& body,
         body(i);
 }
 
-/// One loop of parallelLoops: body(i) for every i in [0, n), worth a team of threads from
-/// serialBelow items on (as for parallelFor).
-template <class Body> struct Loop {
-    std::int64_t n;
-    Body body;
-    std::int64_t serialBelow = kSerialBelow;
-};
-template <class Body> Loop(std::int64_t, Body) -> Loop<Body>;
-template <class Body> Loop(std::int64_t, Body, std::int64_t) -> Loop<Body>;
-
-namespace detail {
-template <class Body> void runInOrder(Loop<Body>& loop) {
-    for (std::int64_t i = 0; i < loop.n; ++i)
-        loop.body(i);
-}
-// A thread's static share of one loop, within the team of parallelLoops; no barrier after it.
-template <class Body> void runShare(Loop<Body>& loop) {
-#pragma omp for schedule(static) nowait
-    for (std::int64_t i = 0; i < loop.n; ++i)
-        loop.body(i);
-}
-} // namespace detail
-
-/// Independent loops (none reads what another writes) in one team: each split into static
-/// chunks as parallelFor splits it, and a thread goes on to its share of the next loop without
-/// waiting for the others, so the loops cost one team start and one barrier, and one loop's
-/// imbalance between the threads can make up for another's. In order on the calling thread
-/// when threads == 1 or no loop is worth a team.
-template <class... Bodies> void parallelLoops(int threads, Loop<Bodies>... loops) {
-    if (threads == 1 || ((loops.n < loops.serialBelow) && ...)) {
-        (detail::runInOrder(loops), ...);
-        return;
-    }
-#pragma omp parallel num_threads(threads)
-    { (detail::runShare(loops), ...); }
-}
-
 /// Part `part` of `parts` of the items [0, n): the range a loop over the parts gives each thread
 /// when it sums into items in ranges (each item's sum then in an order of its own).
 inline std::array<std::int32_t, 2> partRange(std::int64_t n, std::int64_t part,
@@ -88,28 +54,76 @@ struct LargestTwo {
     }
 };
 
-/// The two largest value(i) over i in [0, n), like parallelFor. Each thread keeps its own two
-/// and their union holds the overall two, so the result does not depend on the number of
-/// threads.
-template <class Value> LargestTwo parallelLargestTwo(int threads, std::int64_t n, Value&& value) {
-    LargestTwo top;
-    if (threads == 1 || n < kSerialBelow) {
-        for (std::int64_t i = 0; i < n; ++i)
-            top.add(value(i));
-        return top;
+/// Runs `phases` on a team of `threads` (on the calling thread alone when threads == 1 or
+/// the work is not worth a team): the team's loops, written with the worksharing helpers
+/// below, with teamBarrier() where a loop needs what the ones before it wrote. A team start
+/// costs more than some of a step's loops (about 1.3 µs beyond a barrier on this machine:
+/// docs/performance.md), so a stage's loops share one. On the calling thread alone the
+/// helpers run their whole loops.
+template <class Phases> void inTeam(int threads, bool worthATeam, Phases&& phases) {
+    // Not from within a team: alone, the helpers' loops would bind to it and split.
+    assert(!omp_in_parallel());
+    if (threads == 1 || !worthATeam) {
+        phases();
+        return;
     }
 #pragma omp parallel num_threads(threads)
+    phases();
+}
+
+/// Within inTeam: this thread's static share of body(i), i in [0, n), as parallelFor splits
+/// it; no barrier after it.
+template <class Body> void shareOf(std::int64_t n, Body&& body) {
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < n; ++i)
+        body(i);
+}
+
+/// Within inTeam: waits for every thread of the team.
+inline void teamBarrier() {
+#pragma omp barrier
+}
+
+/// Within inTeam: adds the two largest value(i) of this thread's static share of [0, n) to
+/// `shared` (one object for the team; no barrier after it). The union of every thread's two
+/// holds the overall two, so `shared` does not depend on the number of threads.
+template <class Value> void largestTwoOfShare(std::int64_t n, Value&& value, LargestTwo& shared) {
+    LargestTwo mine;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < n; ++i)
+        mine.add(value(i));
+#pragma omp critical(abrade_largest_two)
     {
-        LargestTwo mine;
-#pragma omp for schedule(static)
-        for (std::int64_t i = 0; i < n; ++i)
-            mine.add(value(i));
-#pragma omp critical
-        {
-            top.add(mine.first);
-            top.add(mine.second);
-        }
+        shared.add(mine.first);
+        shared.add(mine.second);
     }
+}
+
+/// One loop of parallelLoops: body(i) for every i in [0, n), worth a team of threads from
+/// serialBelow items on (as for parallelFor).
+template <class Body> struct Loop {
+    std::int64_t n;
+    Body body;
+    std::int64_t serialBelow = kSerialBelow;
+};
+template <class Body> Loop(std::int64_t, Body) -> Loop<Body>;
+template <class Body> Loop(std::int64_t, Body, std::int64_t) -> Loop<Body>;
+
+/// Independent loops (none reads what another writes) in one team: each split into static
+/// chunks as parallelFor splits it, and a thread goes on to its share of the next loop without
+/// waiting for the others, so the loops cost one team start and one barrier, and one loop's
+/// imbalance between the threads can make up for another's. In order on the calling thread
+/// when threads == 1 or no loop is worth a team.
+template <class... Bodies> void parallelLoops(int threads, Loop<Bodies>... loops) {
+    inTeam(threads, ((loops.n >= loops.serialBelow) || ...),
+           [&] { (shareOf(loops.n, loops.body), ...); });
+}
+
+/// The two largest value(i) over i in [0, n), like parallelFor; the result does not depend
+/// on the number of threads (largestTwoOfShare).
+template <class Value> LargestTwo parallelLargestTwo(int threads, std::int64_t n, Value&& value) {
+    LargestTwo top;
+    inTeam(threads, n >= kSerialBelow, [&] { largestTwoOfShare(n, value, top); });
     return top;
 }
 

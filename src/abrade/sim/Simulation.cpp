@@ -285,13 +285,11 @@ void Simulation::step() {
     }
     computeContactForces();
     reduceForces();
-    const bool bodiesFailed = integrateBodies();
-    moveMeshWalls();
-    updateMemberSpheres();
-    rebuildContactsIfNeeded();
+    const MotionOutcome motion = moveBodies();
+    rebuildIfSkinUsed(motion.largestTravel, motion.secondTravel);
     m_time += m_dt;
     ++m_stepCount;
-    checkState(m_bodies, bodiesFailed, m_meshes, m_settings.maxStepTravel,
+    checkState(m_bodies, motion.bodiesFailed, m_meshes, m_settings.maxStepTravel,
                StepClock{m_dt, m_stepCount, m_time});
     if (!m_settings.fixedTimeStep && m_stepCount % m_settings.timeStepRecheckInterval == 0)
         updateTimeStep();

@@ -191,10 +191,20 @@ private:
     // The stages of one step, in order.
     void computeContactForces();
     void reduceForces();
-    /// Returns whether a body failed the state check (sim/StateCheck.hpp).
-    bool integrateBodies();
-    void updateMemberSpheres();
+    /// What moveBodies found: whether a body failed the state check (sim/StateCheck.hpp), and
+    /// the largest and second largest travel of a body since its search, m.
+    struct MotionOutcome {
+        bool bodiesFailed;
+        Real largestTravel, secondTravel;
+    };
+    /// Every body integrated over the step and the walls moved, then the contact members
+    /// placed and each body's travel since its search measured (m_squaredTravel).
+    MotionOutcome moveBodies();
+    /// Measures the travels, then rebuildIfSkinUsed.
     void rebuildContactsIfNeeded();
+    /// Rebuilds the contact lists (in part if that suffices) if the bodies' travels, the two
+    /// largest given, and the walls' have used up the skin.
+    void rebuildIfSkinUsed(Real largestTravel, Real secondTravel);
 
     /// Fills m_pairParams from m_materials.
     void mixPairParams();
@@ -280,7 +290,10 @@ private:
     /// every mesh per part of `parts`.
     void sumMeshForces();
     void sumMeshVertexForces(std::int64_t part, std::int64_t parts);
-    void moveMeshWalls();
+    /// x += v Δt for vertex v of `wall`, and its squared travel since the wall's search.
+    void moveMeshVertex(MeshWall& wall, std::size_t v);
+    /// Each mesh's largest vertex travel since its search, from the vertices' squared travels.
+    void measureMeshDisplacements();
     Real maxMeshDisplacementSinceBuild() const;
     void addMeshContactStiffness(std::vector<Real>& stiffness, std::vector<Real>& rotational) const;
     /// Adds one contact's k_n + k_s to its body's translational stiffness and

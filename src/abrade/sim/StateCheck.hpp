@@ -1,7 +1,7 @@
 #pragma once
 /// The check of the state after every step: NaN, infinities and runaway bodies stop the run
 /// with a NumericalFault (docs/reliability.md, "Numerical faults"). A cheap screen of each
-/// body runs where the body is integrated (Simulation::integrateBodies, while its values are
+/// body runs where the body is integrated (Simulation::moveBodies, while its values are
 /// at hand); the exact check and the message are made only when a body failed the screen.
 
 #include "abrade/contact/MeshWall.hpp"
@@ -28,7 +28,7 @@ template <class V> bool allFinite(const V& v) {
     return (v * 0).sum() == 0;
 }
 
-/// The screen Simulation::integrateBodies applies to body i after its step of length `dt`,
+/// The screen Simulation::moveBodies applies to body i after its step of length `dt`,
 /// given the velocities it has just computed for it: true if its velocity or angular velocity is
 /// not finite or, for a free body, over the travel limits of bodyFault. A NaN or an infinity that
 /// arises anywhere in a body's state reaches these two in the same step (v += F·Δt/m; ω from the
