@@ -47,9 +47,9 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
     const Real dt = sim.currentTimeStep();
     const auto [firstServoed, endServoed] = servoedVertices();
     // The passes over facets, vertices, contacts and vertex ranges, each sum in an order that
-    // does not depend on the number of threads, in one team: a team start cost more than some
-    // of the passes (perf, session 24), so the passes are its static loops, each ending in a
-    // barrier where the next needs the last one's results.
+    // does not depend on the number of threads, in one team (inTeam: a team start cost more
+    // than some of the passes), each ending in the barrier of its static loop where the next
+    // needs its results.
     const auto passes = [&]() {
     // Where each group's contact shares start (one thread, while the others measure facets).
 #pragma omp single nowait
@@ -139,14 +139,7 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
         }
         if (drive) drivePasses(*drive, forces, dt, firstServoed, endServoed);
     };
-    // One thread: the same passes, the worksharing constructs then binding to a team of one
-    // without starting one (ParallelFor.hpp).
-    if (threads == 1) {
-        passes();
-        return;
-    }
-#pragma omp parallel num_threads(threads)
-    passes();
+    inTeam(threads, /*worthATeam=*/true, passes);
 }
 
 std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
