@@ -85,12 +85,15 @@ Real Simulation::squaredDisplacementSinceBuild(std::int64_t i) const {
     return d * d;
 }
 
+Real Simulation::recordSquaredTravel(std::int64_t i) {
+    return m_squaredTravel[std::size_t(i)] = squaredDisplacementSinceBuild(i);
+}
+
 std::pair<Real, Real> Simulation::measureTravelSinceSearch() {
     m_squaredTravel.resize(m_bodies.size());
     const LargestTwo largest2 =
-        parallelLargestTwo(m_settings.threads, std::int64_t(m_bodies.size()), [&](std::int64_t i) {
-            return m_squaredTravel[std::size_t(i)] = squaredDisplacementSinceBuild(i);
-        });
+        parallelLargestTwo(m_settings.threads, std::int64_t(m_bodies.size()),
+                           [&](std::int64_t i) { return recordSquaredTravel(i); });
     return {std::sqrt(largest2.first), std::sqrt(largest2.second)};
 }
 

@@ -196,9 +196,7 @@ Simulation::MotionOutcome Simulation::moveBodies() {
         if (!b.isLoneSphere[m_activeBodies[k]]) placeContactMembers(k);
     };
     m_squaredTravel.resize(std::size_t(n));
-    const auto travel = [&](std::int64_t i) {
-        return m_squaredTravel[std::size_t(i)] = squaredDisplacementSinceBuild(i);
-    };
+    const auto travel = [&](std::int64_t i) { return recordSquaredTravel(i); };
     std::int64_t meshVertices = 0;
     for (const MeshWall& wall : m_meshes)
         meshVertices = std::max(meshVertices, std::int64_t(wall.mesh.vertices.size()));

@@ -219,6 +219,9 @@ private:
     /// The square of the largest displacement of body i's members since its lists were last
     /// built, m² (docs/engine.md, "Verlet skin").
     Real squaredDisplacementSinceBuild(std::int64_t i) const;
+    /// Body i's squaredDisplacementSinceBuild, also stored in m_squaredTravel (sized by the
+    /// caller), which the mesh contacts' clearance test reads.
+    Real recordSquaredTravel(std::int64_t i);
     /// Measures every body's squaredDisplacementSinceBuild into m_squaredTravel and returns
     /// the largest and the second largest displacement, m.
     std::pair<Real, Real> measureTravelSinceSearch();
