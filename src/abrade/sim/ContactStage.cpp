@@ -174,6 +174,12 @@ void Simulation::computeContactForces() {
         Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
         PairBlock block;
         const std::int64_t end = m_partitions.endPair(p);
+        // The slot of the first sphere of the pairs being scattered, and its sums so far. Pairs
+        // are sorted by first sphere, which never comes up again as a second one once its run
+        // is over: its sums stay in registers for the run (the same additions in the same
+        // order), instead of a store and a load per pair that each wait on the one before.
+        std::int32_t slotA = -1;
+        Accumulator accA;
         // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
         // vectorises), then the forces of the touching pairs are scattered in order.
         for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
@@ -186,14 +192,20 @@ void Simulation::computeContactForces() {
                 if (block.touching[i] == 0) continue;
                 const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
                 const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
-                Accumulator& accA = buffer[m_partitions.pairSlots(start + i)[0]];
-                Accumulator& accB = buffer[m_partitions.pairSlots(start + i)[1]];
+                const std::array<std::int32_t, 2>& slots = m_partitions.pairSlots(start + i);
+                if (slots[0] != slotA) {
+                    if (slotA >= 0) buffer[slotA] = accA;
+                    slotA = slots[0];
+                    accA = buffer[slotA];
+                }
+                Accumulator& accB = buffer[slots[1]];
                 accA.force -= f;
                 accA.torque -= block.armA[i] * nf;
                 accB.force += f;
                 accB.torque -= block.armB[i] * nf;
             }
         }
+        if (slotA >= 0) buffer[slotA] = accA;
     };
 
     // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
