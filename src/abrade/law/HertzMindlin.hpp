@@ -76,6 +76,29 @@ inline void hertzMindlin(Real nx, Real ny, Real nz, Real overlap, Real effRadius
     forceX = fn * nx + sx, forceY = fn * ny + sy, forceZ = fn * nz + sz;
 }
 
+/// The sphere's side of a sphere–wall contact (the wall is body A): its material point at
+/// p = x − arm·n (arm = r − δ/2, n from the wall towards the centre) moves at v − arm ω × n; the
+/// tangential part of its velocity relative to the wall's material point (u), times dt, is the
+/// increment du, and the spring turns by `twist` = ½ (n·ω) dt about n, the pair's mean spin.
+inline void wallIncrement(Real nx, Real ny, Real nz, Real arm, Real vx, Real vy, Real vz, Real wx,
+                          Real wy, Real wz, Real ux, Real uy, Real uz, Real dt, Real& dux,
+                          Real& duy, Real& duz, Real& twist) {
+    const Real rx = vx - arm * (wy * nz - wz * ny) - ux;
+    const Real ry = vy - arm * (wz * nx - wx * nz) - uy;
+    const Real rz = vz - arm * (wx * ny - wy * nx) - uz;
+    twist = 0.5 * (nx * wx + ny * wy + nz * wz) * dt;
+    const Real rn = nx * rx + ny * ry + nz * rz;
+    dux = (rx - nx * rn) * dt, duy = (ry - ny * rn) * dt, duz = (rz - nz * rn) * dt;
+}
+
+/// The torque about the sphere centre of the force F on the sphere at the contact point of a
+/// sphere–wall contact: the arm lies along −n, so it is −arm · (n × F).
+inline void wallTorque(Real nx, Real ny, Real nz, Real arm, Real fx, Real fy, Real fz, Real& tx,
+                       Real& ty, Real& tz) {
+    tx = -arm * (ny * fz - nz * fy), ty = -arm * (nz * fx - nx * fz),
+    tz = -arm * (nx * fy - ny * fx);
+}
+
 } // namespace law
 
 /// What one step of a sphere–wall contact gives the sphere.
@@ -99,14 +122,11 @@ inline SphereWallResponse sphereWallStep(const Vec3& n, Real overlap, Real radiu
                                          const PairParams& pair, ShearHistory& history) {
     const Real nx = n.x(), ny = n.y(), nz = n.z();
     const Real arm = radius - 0.5 * overlap;
-    const Real rx = v.x() - arm * (w.y() * nz - w.z() * ny) - u.x();
-    const Real ry = v.y() - arm * (w.z() * nx - w.x() * nz) - u.y();
-    const Real rz = v.z() - arm * (w.x() * ny - w.y() * nx) - u.z();
-    const Real meanSpin = 0.5 * (nx * w.x() + ny * w.y() + nz * w.z());
-    const Real rn = nx * rx + ny * ry + nz * rz;
-    const Real dux = (rx - nx * rn) * dt, duy = (ry - ny * rn) * dt, duz = (rz - nz * rn) * dt;
+    Real dux, duy, duz, twist;
+    law::wallIncrement(nx, ny, nz, arm, v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), u.x(), u.y(),
+                       u.z(), dt, dux, duy, duz, twist);
     Real sx = history.shearForce.x(), sy = history.shearForce.y(), sz = history.shearForce.z();
-    law::rotateShear(nx, ny, nz, meanSpin * dt, sx, sy, sz);
+    law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
     Real fx, fy, fz, kn, ks;
     SphereWallResponse r;
     law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz, pair, sx, sy, sz,
@@ -114,9 +134,9 @@ inline SphereWallResponse sphereWallStep(const Vec3& n, Real overlap, Real radiu
                       r.sliding, kn, ks);
     history.shearForce = Vec3(sx, sy, sz);
     r.force = Vec3(fx, fy, fz);
-    // The arm lies along −n: the torque is −arm · (n × F).
-    r.torque =
-        Vec3(-arm * (ny * fz - nz * fy), -arm * (nz * fx - nx * fz), -arm * (nx * fy - ny * fx));
+    Real tx, ty, tz;
+    law::wallTorque(nx, ny, nz, arm, fx, fy, fz, tx, ty, tz);
+    r.torque = Vec3(tx, ty, tz);
     return r;
 }
 

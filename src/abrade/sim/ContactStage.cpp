@@ -16,27 +16,46 @@ using Accumulator = ForcePartitions::Accumulator;
 // Pairs handled per vectorised block of the sphere–sphere loop.
 constexpr int kBlock = 64;
 
-// A candidate pair that is not touching: no force, and the shear spring is cut.
-inline void separate(ShearHistory& history, ContactOutput& out) {
-    if (out.overlap != 0) out = ContactOutput{};
-    if (history.shearForce.squaredNorm() != 0) history.shearForce.setZero();
-}
-
-// The arrays the sphere–sphere law reads and writes, seen as plain numbers: per sphere
-// geometry (x y z r) and motion (v ω), per pair history (F_s ΣS ΣW) and output (F_n S δ).
-struct PairArrays {
-    const std::int32_t* first;
-    const std::int32_t* second;
+// What every contact law here reads and writes, seen as plain numbers: per sphere geometry
+// (x y z r) and motion (v ω), per contact history (F_s ΣS ΣW) and output (F_n S δ).
+struct LawArrays {
     const Real* geometry;
     const Real* motion;
+    Real* history;
+    Real* output;
+    Real dt;
+};
+
+// Copies the histories of contacts [start, start + count) into lanes.
+inline void stageHistories(const LawArrays& arrays, std::int64_t start, int count,
+                           Real (&hist)[5][kBlock]) {
+    for (int i = 0; i < count; ++i)
+        for (int c = 0; c < 5; ++c)
+            hist[c][i] = arrays.history[5 * (start + i) + c];
+}
+
+// Writes the lanes of new histories and outputs back to contacts [start, start + count).
+inline void writeBack(const LawArrays& arrays, std::int64_t start, int count,
+                      const Real (&fresh)[5][kBlock], const Real (&outs)[3][kBlock]) {
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        for (int c = 0; c < 5; ++c)
+            arrays.history[5 * k + c] = fresh[c][i];
+        for (int c = 0; c < 3; ++c)
+            arrays.output[3 * k + c] = outs[c][i];
+    }
+}
+
+// The sphere–sphere law's arrays: besides those of every law, each pair's spheres and the
+// pair constants.
+struct PairArrays : LawArrays {
+    const std::int32_t* first;
+    const std::int32_t* second;
     const MaterialId* material;
     const PairParams* pairTable;
     std::int32_t nMaterials;
     /// The constants of every pair when all spheres share a material, else null.
     const PairParams* uniformPair;
-    Real* history;
-    Real* output;
-    Real dt;
 };
 
 // One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
@@ -67,8 +86,6 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     const MaterialId* __restrict material = arrays.material;
     const PairParams* __restrict pairTable = arrays.pairTable;
     const std::int32_t nMaterials = arrays.nMaterials;
-    Real* __restrict H = arrays.history;
-    Real* __restrict O = arrays.output;
     const Real dt = arrays.dt;
     // History and pair constants are staged in the block's arrays first.
     auto& hist = block.hist;
@@ -77,16 +94,14 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     Real* __restrict eStar = block.eStar;
     Real* __restrict gStar = block.gStar;
     Real* __restrict friction = block.friction;
-    for (int i = 0; i < count; ++i) {
-        const std::int64_t k = start + i;
-        for (int c = 0; c < 5; ++c)
-            hist[c][i] = H[5 * k + c];
-        if constexpr (!Uniform) {
+    stageHistories(arrays, start, count, hist);
+    if constexpr (!Uniform)
+        for (int i = 0; i < count; ++i) {
+            const std::int64_t k = start + i;
             const PairParams& pair =
                 pairTable[material[first[k]] * nMaterials + material[second[k]]];
             eStar[i] = pair.eStar, gStar[i] = pair.gStar, friction[i] = pair.friction;
         }
-    }
     const PairParams uniform = Uniform ? *arrays.uniformPair : PairParams{};
 #pragma omp simd
     for (int i = 0; i < count; ++i) {
@@ -138,12 +153,93 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         block.armA[i] = armA, block.armB[i] = armB;
         block.touching[i] = keep;
     }
+    writeBack(arrays, start, count, fresh, outs);
+}
+
+// The sphere–plane law's arrays: besides those of every law, each contact's sphere and plane, the
+// planes, and each contact's load on its sphere.
+struct PlaneArrays : LawArrays {
+    const std::int32_t* sphere;
+    const std::int32_t* plane;
+    const PlaneWall* planes;
+    Accumulator* loads;
+};
+
+// One block of sphere–plane contacts, staged like a PairBlock: the plane's point, normal and
+// velocity and the pair constants of each contact, its history, and what the law hands back.
+struct PlaneBlock {
+    alignas(64) Real point[3][kBlock], normal[3][kBlock], velocity[3][kBlock];
+    alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
+    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
+    alignas(64) Real load[6][kBlock];
+};
+
+// The law over sphere–plane contacts [start, start + count), the plane as body A and the sphere
+// as B: the arithmetic of sphereWallStep (law::wallIncrement, law::wallTorque), branch-free like
+// lawOverBlock so that it vectorises. A contact that does not touch gets no force and loses its
+// spring (its ΣS and ΣW stay). `pairOf(plane, sphere)` gives the pair constants.
+template <class PairOf>
+void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
+                       const PairOf& pairOf, PlaneBlock& block) {
+    const std::int32_t* __restrict sphere = arrays.sphere;
+    const Real* __restrict G = arrays.geometry;
+    const Real* __restrict M = arrays.motion;
+    const Real dt = arrays.dt;
+    auto& hist = block.hist;
+    auto& fresh = block.fresh;
+    auto& outs = block.outs;
+    auto& load = block.load;
+    stageHistories(arrays, start, count, hist);
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
-        for (int c = 0; c < 5; ++c)
-            H[5 * k + c] = fresh[c][i];
-        for (int c = 0; c < 3; ++c)
-            O[3 * k + c] = outs[c][i];
+        const std::int32_t w = arrays.plane[k];
+        const PlaneWall& wall = arrays.planes[w];
+        for (int c = 0; c < 3; ++c) {
+            block.point[c][i] = wall.point[c];
+            block.normal[c][i] = wall.normal[c];
+            block.velocity[c][i] = wall.velocity[c];
+        }
+        const PairParams& pair = pairOf(wall.material, sphere[k]);
+        block.eStar[i] = pair.eStar, block.gStar[i] = pair.gStar, block.friction[i] = pair.friction;
+    }
+#pragma omp simd
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        const std::int64_t g = 4 * std::int64_t(sphere[k]), m = 6 * std::int64_t(sphere[k]);
+        const Real radius = G[g + 3];
+        const Real nx = block.normal[0][i], ny = block.normal[1][i], nz = block.normal[2][i];
+        const Real ox = G[g + 0] - block.point[0][i], oy = G[g + 1] - block.point[1][i],
+                   oz = G[g + 2] - block.point[2][i];
+        const Real depth = radius - (nx * ox + ny * oy + nz * oz);
+        const bool touches = depth > 0;
+        const Real overlap = touches ? depth : Real(0);
+        const Real arm = radius - 0.5 * overlap;
+        Real dux, duy, duz, twist;
+        law::wallIncrement(nx, ny, nz, arm, M[m + 0], M[m + 1], M[m + 2], M[m + 3], M[m + 4],
+                           M[m + 5], block.velocity[0][i], block.velocity[1][i],
+                           block.velocity[2][i], dt, dux, duy, duz, twist);
+        Real sx = hist[0][i], sy = hist[1][i], sz = hist[2][i];
+        Real slide = hist[3][i], work = hist[4][i];
+        law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
+        Real fx, fy, fz, fn, sliding, kn, ks;
+        law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz,
+                          PairParams{block.eStar[i], block.gStar[i], block.friction[i]}, sx, sy, sz,
+                          slide, work, fx, fy, fz, fn, sliding, kn, ks);
+        fresh[0][i] = touches ? sx : Real(0), fresh[1][i] = touches ? sy : Real(0);
+        fresh[2][i] = touches ? sz : Real(0);
+        fresh[3][i] = touches ? slide : hist[3][i];
+        fresh[4][i] = touches ? work : hist[4][i];
+        outs[0][i] = touches ? fn : Real(0), outs[1][i] = touches ? sliding : Real(0);
+        outs[2][i] = overlap;
+        fx = touches ? fx : Real(0), fy = touches ? fy : Real(0), fz = touches ? fz : Real(0);
+        load[0][i] = fx, load[1][i] = fy, load[2][i] = fz;
+        law::wallTorque(nx, ny, nz, arm, fx, fy, fz, load[3][i], load[4][i], load[5][i]);
+    }
+    writeBack(arrays, start, count, fresh, outs);
+    for (int i = 0; i < count; ++i) {
+        const std::int64_t k = start + i;
+        arrays.loads[k] = Accumulator{Vec3(load[0][i], load[1][i], load[2][i]),
+                                      Vec3(load[3][i], load[4][i], load[5][i])};
     }
 }
 
@@ -154,21 +250,23 @@ void Simulation::computeContactForces() {
     const SphereGeometry* geometry = m_spheres.geometry.data();
     const SphereMotion* motion = m_spheres.motion.data();
     const MaterialId* material = m_spheres.material.data();
-    const PairArrays arrays{m_sphereContacts.first.data(),
+    // The layouts are pinned by static_asserts; a cast, not a member access, so that empty
+    // stores (null data) stay defined.
+    const auto lawArrays = [&](ContactSet& contacts) {
+        return LawArrays{reinterpret_cast<const Real*>(geometry),
+                         reinterpret_cast<const Real*>(motion),
+                         reinterpret_cast<Real*>(contacts.history.data()),
+                         reinterpret_cast<Real*>(contacts.output.data()), dt};
+    };
+    const PairArrays arrays{lawArrays(m_sphereContacts),
+                            m_sphereContacts.first.data(),
                             m_sphereContacts.second.data(),
-                            // The layouts are pinned by static_asserts; a cast, not a
-                            // member access, so that empty stores (null data) stay defined.
-                            reinterpret_cast<const Real*>(geometry),
-                            reinterpret_cast<const Real*>(motion),
                             material,
                             m_pairParams.data(),
                             std::int32_t(m_materials.size()),
                             m_uniformSphereMaterial >= 0
                                 ? &pairParams(m_uniformSphereMaterial, m_uniformSphereMaterial)
-                                : nullptr,
-                            reinterpret_cast<Real*>(m_sphereContacts.history.data()),
-                            reinterpret_cast<Real*>(m_sphereContacts.output.data()),
-                            dt};
+                                : nullptr};
     // The three kinds of contact in one team: none reads what another writes.
     const auto pairPartition = [&](std::int64_t p) {
         Accumulator* buffer = m_partitions.clearedBuffer(std::int32_t(p));
@@ -208,33 +306,27 @@ void Simulation::computeContactForces() {
         if (slotA >= 0) buffer[slotA] = accA;
     };
 
-    // Sphere–plane contacts: A is the wall, B the sphere; the load is on the sphere.
-    const PlaneWall* planes = m_planes.data();
-    const std::uint64_t* wallKeys = m_wallContacts.keys.data();
-    ShearHistory* wallHistory = m_wallContacts.history.data();
-    ContactOutput* wallOutput = m_wallContacts.output.data();
-    Accumulator* wallLoads = m_wallLoads.data();
-    const auto planeContact = [&](std::int64_t k) {
-        const std::int32_t s = keyFirst(wallKeys[k]);
-        const PlaneWall& w = planes[keySecond(wallKeys[k])];
-        const SphereGeometry& g = geometry[s];
-        const Real overlap = g.radius - w.normal.dot(g.position - w.point);
-        if (overlap <= 0) {
-            separate(wallHistory[k], wallOutput[k]);
-            wallLoads[k] = Accumulator{};
-            return;
-        }
-        const SphereWallResponse r = sphereWallStep(
-            w.normal, overlap, g.radius, motion[s].velocity, motion[s].angularVelocity, w.velocity,
-            dt, pairParams(w.material, material[s]), wallHistory[k]);
-        wallOutput[k] = ContactOutput{r.normalForce, r.sliding, overlap};
-        wallLoads[k] = Accumulator{r.force, r.torque};
+    // Sphere–plane contacts, in blocks like the pairs: A is the wall, B the sphere; the load is
+    // on the sphere.
+    const PlaneArrays planeArrays{lawArrays(m_wallContacts), m_wallContacts.first.data(),
+                                  m_wallContacts.second.data(), m_planes.data(),
+                                  m_wallLoads.data()};
+    const auto planePair = [&](MaterialId wall, std::int32_t s) -> const PairParams& {
+        return pairParams(wall, material[s]);
+    };
+    const std::int64_t nWallContacts = std::int64_t(m_wallContacts.size());
+    const auto planeBlock = [&](std::int64_t b) {
+        PlaneBlock block;
+        const std::int64_t start = b * kBlock;
+        planeLawOverBlock(planeArrays, start,
+                          int(std::min<std::int64_t>(kBlock, nWallContacts - start)), planePair,
+                          block);
     };
 
     beginMeshContacts();
     // A partition of pairs and a chunk of 64 mesh groups are each worth a thread.
     parallelLoops(m_settings.threads, Loop{m_partitions.count(), pairPartition, 2},
-                  Loop{std::int64_t(m_wallContacts.size()), planeContact},
+                  Loop{(nWallContacts + kBlock - 1) / kBlock, planeBlock, 2},
                   Loop{m_meshContacts.chunkCount(),
                        [this](std::int64_t c) { computeMeshChunk(std::int32_t(c)); }, 2});
 }
