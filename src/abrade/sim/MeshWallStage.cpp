@@ -22,6 +22,10 @@ namespace {
 // the distances and displacements it is compared with carry about 1e-16 of it.
 constexpr Real kClearanceRoundoff = 1e-10;
 
+// How many groups ahead the contact loop asks the cache for what a group reads
+// (prefetchGroup): about the groups it works through while a load from memory arrives.
+constexpr std::int32_t kPrefetchGroupsAhead = 6;
+
 } // namespace
 
 MeshId Simulation::addMesh(TriangleMesh mesh, MaterialId material) {
@@ -172,6 +176,20 @@ void Simulation::beginMeshContacts() {
                              Vec3::Zero());
 }
 
+void Simulation::prefetchGroup(std::int32_t group) const {
+    const SphereId s = m_meshContacts.sphere(group);
+    const char* motion = reinterpret_cast<const char*>(&m_spheres.motion[std::size_t(s)]);
+    __builtin_prefetch(&m_spheres.geometry[std::size_t(s)]);
+    __builtin_prefetch(motion);
+    __builtin_prefetch(motion + sizeof(SphereMotion) - 1);
+    const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
+    const std::int32_t t = m_meshContacts.candidates(group).front();
+    for (const std::int32_t v : wall.mesh.triangles[std::size_t(t)]) {
+        __builtin_prefetch(&wall.vertexVelocities[std::size_t(v)]);
+        __builtin_prefetch(&wall.mesh.vertices[std::size_t(v)]);
+    }
+}
+
 void Simulation::computeMeshChunk(std::int32_t chunk) {
     using Accumulator = MeshContactList::Accumulator;
     const Real dt = m_dt;
@@ -183,8 +201,10 @@ void Simulation::computeMeshChunk(std::int32_t chunk) {
     BodyId body = -1;
     Real bodyTravel = 0; // of `body` since its last search; groups are sorted by sphere
     const std::int32_t end = m_meshContacts.chunkEnd(chunk);
+    const std::int32_t groups = m_meshContacts.groupCount();
     for (std::int32_t group = m_meshContacts.chunkBegin(chunk); group < end; ++group) {
         const SphereId s = m_meshContacts.sphere(group);
+        if (group + kPrefetchGroupsAhead < groups) prefetchGroup(group + kPrefetchGroupsAhead);
         const MeshWall& wall = m_meshes[std::size_t(m_meshContacts.mesh(group))];
         if (m_meshContacts.body(group) != body) {
             body = m_meshContacts.body(group);

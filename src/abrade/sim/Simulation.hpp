@@ -289,6 +289,11 @@ private:
     void beginMeshContacts();
     /// The mesh contacts of one chunk of (sphere, mesh) groups: narrow phase and law.
     void computeMeshChunk(std::int32_t chunk);
+    /// Asks the cache for what group g's narrow phase and law read: its sphere's geometry and
+    /// motion (spheres near the membrane are a few among 120 000, and their loads missed the
+    /// cache: a fifth of the contact loop's samples; perf, session 27), and the positions and
+    /// velocities of its first candidate triangle's corners.
+    void prefetchGroup(std::int32_t g) const;
     /// The mesh totals (serial) and the loads on the mesh vertices, one range of vertices of
     /// every mesh per part of `parts`.
     void sumMeshForces();
