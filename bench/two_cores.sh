@@ -23,17 +23,18 @@ rate() { grep -o '"particle_steps_per_s": [0-9.e+]*' | awk '{print $2}'; }
 median() { sort -n | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
 for n in "${SIZES[@]}"; do
   state="$STATES/b1d_$n.txt.gz" steps=${STEPS[$n]:?no step count for size $n}
-  run() { "$ABRADE" bench b1d --state "$state" --steps "$steps" "$@" | rate; }
+  # run THREADS [CORES]: one bench run, pinned to CORES if given; prints its rate.
+  run() { taskset -c "${2:-0,1}" "$ABRADE" bench b1d --state "$state" --steps "$steps" --threads "$1" | rate; }
   capacity=() speedup=()
   for round in $(seq "$R"); do
-    alone=$(run --threads 1)
+    alone=$(run 1)
     side=$(mktemp)
-    taskset -c 0 "$ABRADE" bench b1d --state "$state" --steps "$steps" --threads 1 | rate > "$side" &
-    second=$(taskset -c 1 "$ABRADE" bench b1d --state "$state" --steps "$steps" --threads 1 | rate)
+    run 1 0 > "$side" &
+    second=$(run 1 1)
     wait
     first=$(cat "$side")
     rm -f "$side"
-    two=$(run --threads 2)
+    two=$(run 2)
     capacity+=("$(awk -v a="$alone" -v x="$first" -v y="$second" 'BEGIN{printf "%.3f", (x + y) / a}')")
     speedup+=("$(awk -v a="$alone" -v t="$two" 'BEGIN{printf "%.3f", t / a}')")
     echo "B1d $n round $round: 1T $alone, side by side $first + $second, 2T $two" >&2

@@ -46,6 +46,22 @@ inline void writeBack(const LawArrays& arrays, std::int64_t start, int count,
     }
 }
 
+// The history and output lane i of a block keeps after the law, the same for every law: a
+// contact that does not touch gets no force and loses its shear spring, and keeps its ΣS and
+// ΣW. (sx, sy, sz), slide and work are the law's shear force, ΣS and ΣW, fn, sliding and
+// overlap its F_n, S and δ. Returns the factor of the force and torque, 1 or 0. Inline, in the
+// laws' vectorised loops: multiplications and selects.
+inline Real settleLane(bool touches, int i, Real sx, Real sy, Real sz, Real slide, Real work,
+                       Real fn, Real sliding, Real overlap, const Real (&hist)[5][kBlock],
+                       Real (&fresh)[5][kBlock], Real (&outs)[3][kBlock]) {
+    const Real keep = touches ? Real(1) : Real(0);
+    fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
+    fresh[3][i] = touches ? slide : hist[3][i];
+    fresh[4][i] = touches ? work : hist[4][i];
+    outs[0][i] = keep * fn, outs[1][i] = keep * sliding, outs[2][i] = overlap;
+    return keep;
+}
+
 // The sphere–sphere law's arrays: besides those of every law, each pair's spheres and the
 // pair constants.
 struct PairArrays : LawArrays {
@@ -138,12 +154,8 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
                           Uniform ? uniform : PairParams{eStar[i], gStar[i], friction[i]}, sx, sy,
                           sz, slide, work, fxk, fyk, fzk, fn, sliding, kn, ks);
-        // A candidate that does not touch: no force, and its shear spring is cut.
-        const Real keep = touches ? Real(1) : Real(0);
-        fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
-        fresh[3][i] = touches ? slide : hist[3][i];
-        fresh[4][i] = touches ? work : hist[4][i];
-        outs[0][i] = keep * fn, outs[1][i] = keep * sliding, outs[2][i] = overlap;
+        const Real keep = settleLane(touches, i, sx, sy, sz, slide, work, fn, sliding, overlap,
+                                     hist, fresh, outs);
         fxk *= keep, fyk *= keep, fzk *= keep;
         // Both contact arms lie along n, so each torque is −arm · (n × F).
         block.fx[i] = fxk, block.fy[i] = fyk, block.fz[i] = fzk;
@@ -176,8 +188,8 @@ struct PlaneBlock {
 
 // The law over sphere–plane contacts [start, start + count), the plane as body A and the sphere
 // as B: the arithmetic of sphereWallStep (law::wallIncrement, law::wallTorque), branch-free like
-// lawOverBlock so that it vectorises. A contact that does not touch gets no force and loses its
-// spring (its ΣS and ΣW stay). `pairOf(plane, sphere)` gives the pair constants.
+// lawOverBlock so that it vectorises, each lane settled by settleLane. `pairOf(plane, sphere)`
+// gives the pair constants.
 template <class PairOf>
 void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
                        const PairOf& pairOf, PlaneBlock& block) {
@@ -225,13 +237,9 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
         law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz,
                           PairParams{block.eStar[i], block.gStar[i], block.friction[i]}, sx, sy, sz,
                           slide, work, fx, fy, fz, fn, sliding, kn, ks);
-        fresh[0][i] = touches ? sx : Real(0), fresh[1][i] = touches ? sy : Real(0);
-        fresh[2][i] = touches ? sz : Real(0);
-        fresh[3][i] = touches ? slide : hist[3][i];
-        fresh[4][i] = touches ? work : hist[4][i];
-        outs[0][i] = touches ? fn : Real(0), outs[1][i] = touches ? sliding : Real(0);
-        outs[2][i] = overlap;
-        fx = touches ? fx : Real(0), fy = touches ? fy : Real(0), fz = touches ? fz : Real(0);
+        const Real keep = settleLane(touches, i, sx, sy, sz, slide, work, fn, sliding, overlap,
+                                     hist, fresh, outs);
+        fx *= keep, fy *= keep, fz *= keep;
         load[0][i] = fx, load[1][i] = fy, load[2][i] = fz;
         law::wallTorque(nx, ny, nz, arm, fx, fy, fz, load[3][i], load[4][i], load[5][i]);
     }
