@@ -42,8 +42,9 @@ public:
         return kMultiple * ((count + kMultiple - 1) / kMultiple);
     }
 
-    /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres.
-    void build(std::span<const std::uint64_t> keys, std::size_t nSpheres);
+    /// Lays out the partitions for `keys` (pairKey(a, b) with sphere ids) over nSpheres, the
+    /// partitions on `threads` threads (the layout does not depend on them).
+    void build(std::span<const std::uint64_t> keys, std::size_t nSpheres, int threads = 1);
 
     std::int32_t count() const { return std::int32_t(m_firstPair.size()) - 1; }
     std::int32_t firstPair(std::int32_t p) const { return m_firstPair[p]; }

@@ -1,6 +1,6 @@
 #include "abrade/lab/CellServo.hpp"
 
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -42,7 +42,6 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
     m_chunkVertices.resize(std::size_t(chunks));
     m_stiffness.resize(x.size());
     m_followSpeed.resize(x.size());
-    if (drive) m_velocities.assign(x.size(), Vec3::Zero());
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
     const auto [firstServoed, endServoed] = servoedVertices();
@@ -150,6 +149,7 @@ std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
 void MembraneServo::drivePasses(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
                                 std::size_t first, std::size_t end) {
     // Static loops of updateGeometry's team, after its sums (see DriveRequest).
+    const std::span<Vec3> velocities = drive.velocities;
 #pragma omp for schedule(static)
     for (std::size_t v = first; v < end; ++v) {
         const Vec3& n = m_normals[v];
@@ -166,26 +166,26 @@ void MembraneServo::drivePasses(const DriveRequest& drive, std::span<const Vec3>
                                                                  (m_stiffness[v] * dt),
                                           -m_settings.membraneContactSpeed)
                                : -m_settings.membraneWrapSpeed;
-        m_velocities[v] = speed * n;
+        velocities[v] = speed * n;
     }
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring
     // 0 is [0, first), ring `rows` is [end, end + first).
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < first; ++k) {
-        m_velocities[k] = m_velocities[first + k];
-        m_velocities[end + k] = m_velocities[end - first + k];
-        m_velocities[k].z() = m_velocities[end + k].z() = 0;
+        velocities[k] = velocities[first + k];
+        velocities[end + k] = velocities[end - first + k];
+        velocities[k].z() = velocities[end + k].z() = 0;
     }
 #pragma omp for schedule(static)
-    for (std::size_t v = 0; v < m_velocities.size(); ++v)
-        m_velocities[v] += ringAxialVelocity(m_cell, v, drive.topSpeed);
+    for (std::size_t v = 0; v < velocities.size(); ++v)
+        velocities[v] += ringAxialVelocity(m_cell, v, drive.topSpeed);
 }
 
 void MembraneServo::drive(Simulation& sim, Real pressure, Real topSpeed) {
-    const DriveRequest request{pressure, topSpeed};
+    // The servo's loops write every vertex's velocity into the mesh wall (drivePasses).
+    const DriveRequest request{pressure, topSpeed, sim.meshVertexVelocitiesToSet(m_cell.membrane)};
     updateGeometry(sim, &request);
     sim.setPlaneVelocity(m_cell.top, Vec3(0, 0, topSpeed));
-    sim.setMeshVertexVelocities(m_cell.membrane, m_velocities);
 }
 
 MembraneStress MembraneServo::stress(const Simulation& sim) {

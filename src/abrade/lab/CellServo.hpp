@@ -60,7 +60,8 @@ public:
 
     /// One servo step of the cell: the top platen at `topSpeed` (m/s along z) and every
     /// membrane vertex at its ring's axial velocity (ringAxialVelocity) plus its servo
-    /// velocity for `pressure`. Reuses the servo's buffer: nothing is allocated per step.
+    /// velocity for `pressure`, written into the mesh wall by the servo's threads: nothing is
+    /// allocated or copied per step.
     void drive(Simulation& sim, Real pressure, Real topSpeed);
 
     /// The normal stress the particles exert on the membrane (last step), over the vertices,
@@ -76,9 +77,11 @@ private:
     /// vertex without contacts moves in at membraneWrapSpeed); an end ring following its
     /// neighbour ring radially, so the end rows stay upright (docs/triaxial-cell.md: servoed,
     /// the top ring tucked in; clamped, its row folded); then every vertex's ring axial
-    /// velocity for a top platen at `topSpeed` added.
+    /// velocity for a top platen at `topSpeed` added, into `velocities` (the membrane's, one
+    /// per vertex, every one written).
     struct DriveRequest {
         Real pressure, topSpeed;
+        std::span<Vec3> velocities;
     };
 
     /// Each vertex's area vector and normal, its contact stiffness k_v = Σ w² k_n, and u_v,
@@ -86,7 +89,7 @@ private:
     /// membrane moving with its particles keeps their overlaps, and the servo corrects only
     /// the force error: without it the error that drives the vertex at the particles' speed,
     /// k_v u_v Δt / relaxation, was a lag of several % of p at the paper's rate
-    /// (docs/triaxial-cell.md). With `drive`, then the vertex velocities into m_velocities.
+    /// (docs/triaxial-cell.md). With `drive`, then the vertex velocities.
     void updateGeometry(const Simulation& sim, const DriveRequest* drive = nullptr);
     /// The loops of `drive` (updateGeometry's team, or one thread): vertices [first, end) are
     /// the servoed ones, `forces` the vertex forces of the last step.
@@ -112,7 +115,6 @@ private:
     std::vector<std::array<std::int32_t, 2>> m_chunkVertices;
     std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
     std::vector<Real> m_followSpeed; ///< u_v, m/s along the vertex normal
-    std::vector<Vec3> m_velocities;
 };
 
 /// The velocity (m/s along z) that brings the top platen's axial stress to `stress` (Pa):

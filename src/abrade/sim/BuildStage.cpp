@@ -1,7 +1,7 @@
 /// Contact-list build: Verlet-skin test, body-level grid, member-level filtering, history
 /// carried by sorted keys, and the per-sphere CSR index used by the force reduction.
 
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <omp.h>
@@ -213,16 +213,18 @@ void Simulation::keepFrictionalWork(std::uint64_t key, const ShearHistory& histo
 }
 
 void Simulation::measureMemberBoxes() {
-    m_memberBoxes.assign(m_bodies.size(), Vec3::Zero());
-    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+    m_memberBoxes.resize(m_bodies.size());
+    parallelFor(m_settings.threads, std::int64_t(m_bodies.size()), [&](std::int64_t b) {
         const SphereId first = m_bodies.firstSphere[b];
+        Vec3 box = Vec3::Zero();
         for (SphereId s = first; s < first + m_bodies.sphereCount[b]; ++s) {
             const Real r = m_spheres.geometry[std::size_t(s)].radius;
             if (r == 0) continue; // merged by wear
-            m_memberBoxes[b] = m_memberBoxes[b].cwiseMax(
+            box = box.cwiseMax(
                 (m_spheres.localPosition[std::size_t(s)].cwiseAbs().array() + r).matrix());
         }
-    }
+        m_memberBoxes[std::size_t(b)] = box;
+    });
 }
 
 void Simulation::buildContacts() {
@@ -282,7 +284,7 @@ void Simulation::indexContacts() {
     // too, so a restored run reduces its forces in the same order. Idle bodies' loads are
     // zeroed; restore() finds them zero already (nothing writes them between builds).
     const std::size_t nBodies = m_bodies.size();
-    m_partitions.build(m_sphereContacts.keys, m_spheres.size());
+    m_partitions.build(m_sphereContacts.keys, m_spheres.size(), m_settings.threads);
     m_wallLoads.assign(m_wallContacts.size(), ForcePartitions::Accumulator{});
     m_wallStart.assign(m_spheres.size() + 1, 0);
     for (std::uint64_t key : m_wallContacts.keys)

@@ -2,7 +2,7 @@
 /// into per-partition buffers, then the deterministic reduction onto spheres, bodies and
 /// walls (see contact/ForcePartitions.hpp).
 
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <cmath>

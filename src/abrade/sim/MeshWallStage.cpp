@@ -4,7 +4,7 @@
 
 #include "abrade/contact/ClosestPointOnTriangle.hpp"
 #include "abrade/contact/TriangleGrid.hpp"
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <omp.h>
@@ -53,6 +53,10 @@ void Simulation::setMeshVertexVelocities(MeshId mesh, std::span<const Vec3> velo
     if (velocities.size() != wall.vertexVelocities.size())
         throw std::invalid_argument("setMeshVertexVelocities: one velocity per vertex expected");
     std::copy(velocities.begin(), velocities.end(), wall.vertexVelocities.begin());
+}
+
+std::span<Vec3> Simulation::meshVertexVelocitiesToSet(MeshId mesh) {
+    return m_meshes.at(std::size_t(mesh)).vertexVelocities;
 }
 
 std::span<const Vec3> Simulation::meshVertices(MeshId mesh) const {
@@ -308,19 +312,10 @@ void Simulation::sumMeshVertexForces(std::int64_t part, std::int64_t parts) {
     }
 }
 
-void Simulation::moveMeshVertex(MeshWall& wall, std::size_t v) {
+Real Simulation::moveMeshVertex(MeshWall& wall, std::size_t v) {
     std::vector<Vec3>& x = wall.mesh.vertices;
     x[v] += wall.vertexVelocities[v] * m_dt;
-    wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
-}
-
-void Simulation::measureMeshDisplacements() {
-    for (MeshWall& wall : m_meshes) {
-        Real largest = 0;
-        for (const Real travel2 : wall.squaredTravelSinceBuild)
-            largest = std::max(largest, travel2);
-        wall.displacementSinceBuild = std::sqrt(largest);
-    }
+    return wall.squaredTravelSinceBuild[v] = (x[v] - wall.verticesAtBuild[v]).squaredNorm();
 }
 
 Real Simulation::maxMeshDisplacementSinceBuild() const {

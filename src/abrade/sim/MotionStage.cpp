@@ -1,8 +1,8 @@
 /// The motion stages of a step: local damping, leapfrog kick and drift of every body,
 /// then member spheres follow rigidly (x = X + q·r_local, v = V + ω × (x − X)).
 
+#include "abrade/core/ParallelFor.hpp"
 #include "abrade/integrate/FreeRotation.hpp"
-#include "abrade/sim/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 #include "abrade/sim/StateCheck.hpp"
 
@@ -203,13 +203,25 @@ Simulation::MotionOutcome Simulation::moveBodies() {
     // One team: the bodies and the mesh vertices move, then the members are placed and the
     // bodies' travels measured, which need the new positions. The mesh's static halves of its
     // vertices are about the ranges whose loads each thread sums (sumMeshVertexForces).
+    // Each vertex is measured and screened as it moves (like the bodies, and for the same
+    // reason): its mesh's largest travel, and a vertex that is not finite for checkState.
     LargestTwo largestTravel;
+    m_meshTravel.assign(m_meshes.size(), LargestTwo{});
+    std::atomic<bool> meshesFailed = false;
     inTeam(m_settings.threads,
            n >= kSerialBelow || nActive >= kSerialBelow || meshVertices >= kSerialBelow, [&] {
                shareOf(n, integrate);
-               for (MeshWall& wall : m_meshes)
-                   shareOf(std::int64_t(wall.mesh.vertices.size()),
-                           [&](std::int64_t v) { moveMeshVertex(wall, std::size_t(v)); });
+               for (std::size_t m = 0; m < m_meshes.size(); ++m) {
+                   MeshWall& wall = m_meshes[m];
+                   const auto move = [&](std::int64_t v) {
+                       const Real travel2 = moveMeshVertex(wall, std::size_t(v));
+                       if (!std::isfinite(travel2))
+                           meshesFailed.store(true, std::memory_order_relaxed);
+                       return travel2;
+                   };
+                   largestTwoOfShare(std::int64_t(wall.mesh.vertices.size()), move,
+                                     m_meshTravel[m]);
+               }
                teamBarrier();
                shareOf(nActive, place);
                largestTwoOfShare(n, travel, largestTravel);
@@ -219,9 +231,10 @@ Simulation::MotionOutcome Simulation::moveBodies() {
         p.point += p.velocity * dt;
         p.travelSinceBuild += p.velocity.norm() * dt;
     }
-    measureMeshDisplacements();
-    return {failed.load(std::memory_order_relaxed), std::sqrt(largestTravel.first),
-            std::sqrt(largestTravel.second)};
+    for (std::size_t m = 0; m < m_meshes.size(); ++m)
+        m_meshes[m].displacementSinceBuild = std::sqrt(m_meshTravel[m].first);
+    return {failed.load(std::memory_order_relaxed), meshesFailed.load(std::memory_order_relaxed),
+            std::sqrt(largestTravel.first), std::sqrt(largestTravel.second)};
 }
 
 namespace {

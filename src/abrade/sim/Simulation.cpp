@@ -289,8 +289,8 @@ void Simulation::step() {
     rebuildIfSkinUsed(motion.largestTravel, motion.secondTravel);
     m_time += m_dt;
     ++m_stepCount;
-    checkState(m_bodies, motion.bodiesFailed, m_meshes, m_settings.maxStepTravel,
-               StepClock{m_dt, m_stepCount, m_time});
+    checkState(m_bodies, motion.bodiesFailed, motion.meshesFailed, m_meshes,
+               m_settings.maxStepTravel, StepClock{m_dt, m_stepCount, m_time});
     if (!m_settings.fixedTimeStep && m_stepCount % m_settings.timeStepRecheckInterval == 0)
         updateTimeStep();
 }

@@ -8,6 +8,7 @@
 #include "abrade/contact/MeshContactList.hpp"
 #include "abrade/contact/MeshWall.hpp"
 #include "abrade/contact/PlaneWall.hpp"
+#include "abrade/core/LargestTwo.hpp"
 #include "abrade/law/Material.hpp"
 #include "abrade/shape/Sphere.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
@@ -101,6 +102,10 @@ public:
     /// Sets the velocity of every vertex of a mesh wall (m/s, in vertex order, one per
     /// vertex); each step moves vertex v by velocities[v]·Δt. Kept until set again.
     void setMeshVertexVelocities(MeshId mesh, std::span<const Vec3> velocities);
+    /// The vertex velocities of a mesh wall to write in place, as setMeshVertexVelocities
+    /// would copy them, for a servo that sets every vertex each step (in its own threads,
+    /// without a copy). Valid until a mesh is added.
+    std::span<Vec3> meshVertexVelocitiesToSet(MeshId mesh);
 
     /// Adds to perSphere[s] (one entry per sphere) the frictional work W = Σ μ F_n S done at
     /// the sphere–sphere contacts of sphere s since the last call, J: half of each contact's
@@ -194,7 +199,7 @@ private:
     /// What moveBodies found: whether a body failed the state check (sim/StateCheck.hpp), and
     /// the largest and second largest travel of a body since its search, m.
     struct MotionOutcome {
-        bool bodiesFailed;
+        bool bodiesFailed, meshesFailed;
         Real largestTravel, secondTravel;
     };
     /// Every body integrated over the step and the walls moved, then the contact members
@@ -298,10 +303,9 @@ private:
     /// every mesh per part of `parts`.
     void sumMeshForces();
     void sumMeshVertexForces(std::int64_t part, std::int64_t parts);
-    /// x += v Δt for vertex v of `wall`, and its squared travel since the wall's search.
-    void moveMeshVertex(MeshWall& wall, std::size_t v);
-    /// Each mesh's largest vertex travel since its search, from the vertices' squared travels.
-    void measureMeshDisplacements();
+    /// x += v Δt for vertex v of `wall`, and its squared travel since the wall's search,
+    /// stored and returned (not finite if the vertex is not).
+    Real moveMeshVertex(MeshWall& wall, std::size_t v);
     Real maxMeshDisplacementSinceBuild() const;
     void addMeshContactStiffness(std::vector<Real>& stiffness, std::vector<Real>& rotational) const;
     /// Adds one contact's k_n + k_s to its body's translational stiffness and
@@ -370,6 +374,9 @@ private:
     /// Per body, squaredDisplacementSinceBuild as of the last Verlet test (or 0 since its
     /// search), m², for the mesh stage and partial rebuilds: derived, measured by restore.
     std::vector<Real> m_squaredTravel;
+    /// Per mesh, its vertices' largest squared travel since its search (the first of each):
+    /// scratch of moveBodies, where each thread measures the vertices it moves.
+    std::vector<LargestTwo> m_meshTravel;
     bool m_prepared = false;
     bool m_bodiesReshaped = false; ///< by wear since the last step: the skin is checked first
     /// Per body, the damping work of the last step (trackDampingWork; empty when off), J:

@@ -38,9 +38,10 @@ static_assert(sizeof(PlaneWall) == 112, "PlaneWall changed");
 static_assert(sizeof(MeshWall) == 360, "MeshWall changed");
 static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
 // Not saved: the damping-work tracking (an output choice) and its per-body scratch, the
-// member boxes, measured before every search, the mesh chunks' forces, written and read
-// within a step, and the contact members' body-frame centres, copied by indexContacts.
-static_assert(sizeof(Simulation) == 2000, "Simulation changed");
+// member boxes, measured before every search, the mesh chunks' forces and the meshes'
+// largest travels, written and read within a step, and the contact members' body-frame
+// centres, copied by indexContacts.
+static_assert(sizeof(Simulation) == 2024, "Simulation changed");
 #endif
 
 namespace {

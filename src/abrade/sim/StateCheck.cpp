@@ -75,8 +75,8 @@ std::optional<FaultQuantity> bodyFault(const BodyStore& b, std::size_t i, Real d
     return std::nullopt;
 }
 
-void checkState(const BodyStore& b, bool bodiesFailed, const std::vector<MeshWall>& meshes,
-                Real maxTravel, const StepClock& clock) {
+void checkState(const BodyStore& b, bool bodiesFailed, bool meshesFailed,
+                const std::vector<MeshWall>& meshes, Real maxTravel, const StepClock& clock) {
     for (std::size_t i = 0; bodiesFailed && i < b.size(); ++i)
         if (const std::optional<FaultQuantity> quantity = bodyFault(b, i, clock.dt, maxTravel))
             throw NumericalFault(
@@ -88,7 +88,7 @@ void checkState(const BodyStore& b, bool bodiesFailed, const std::vector<MeshWal
                                         clock.step,
                                         clock.time,
                                         {}});
-    for (std::size_t m = 0; m < meshes.size(); ++m) {
+    for (std::size_t m = 0; meshesFailed && m < meshes.size(); ++m) {
         const std::vector<Vec3>& vertices = meshes[m].mesh.vertices;
         for (std::size_t v = 0; v < vertices.size(); ++v)
             if (!allFinite(vertices[v]))

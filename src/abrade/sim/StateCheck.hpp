@@ -59,9 +59,11 @@ std::optional<FaultQuantity> bodyFault(const BodyStore& b, std::size_t i, Real d
 
 /// Throws NumericalFault for the first body (lowest id) with a bodyFault, naming it, where it
 /// is, the quantity and its value, the step and the time; then for the first mesh-wall
-/// vertex that is not finite. With `bodiesFailed` false (mayHaveFault was false for every
-/// body in the step) only the vertices are looked at. O(bodies + vertices), no allocation.
-void checkState(const BodyStore& bodies, bool bodiesFailed, const std::vector<MeshWall>& meshes,
-                Real maxTravel, const StepClock& clock);
+/// vertex that is not finite. Only what the step's screens flagged is looked at: the bodies
+/// with `bodiesFailed` (mayHaveFault was true for some body), the vertices with
+/// `meshesFailed` (some vertex's travel was not finite). O(bodies + vertices) when flagged,
+/// no allocation.
+void checkState(const BodyStore& bodies, bool bodiesFailed, bool meshesFailed,
+                const std::vector<MeshWall>& meshes, Real maxTravel, const StepClock& clock);
 
 } // namespace abrade

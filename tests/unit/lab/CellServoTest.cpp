@@ -8,7 +8,7 @@
 // (a summation order that changed with the threads fails it at 24 vertices: tried).
 
 #include "abrade/lab/CellServo.hpp"
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-/// parallelLoops (sim/ParallelFor.hpp): independent loops in one team, each item of each loop
+/// parallelLoops (core/ParallelFor.hpp): independent loops in one team, each item of each loop
 /// run exactly once, on its static share, whatever the thread count.
 
-#include "abrade/sim/ParallelFor.hpp"
+#include "abrade/core/ParallelFor.hpp"
 
 #include <gtest/gtest.h>
 

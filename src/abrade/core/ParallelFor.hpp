@@ -4,6 +4,7 @@
 /// false if() clause, and ends it with a futex system call: about 1–3 µs per region, which
 /// for a system of a few bodies is 40 times the cost of the step itself.
 
+#include "abrade/core/LargestTwo.hpp"
 #include "abrade/core/Types.hpp"
 
 #include <omp.h>
@@ -40,19 +41,6 @@ inline std::array<std::int32_t, 2> partRange(std::int64_t n, std::int64_t part,
                                              std::int64_t parts) {
     return {std::int32_t(n * part / parts), std::int32_t(n * (part + 1) / parts)};
 }
-
-/// The two largest of a set of values, a repeated value counted twice (0 for the missing).
-struct LargestTwo {
-    Real first = 0, second = 0;
-    void add(Real v) {
-        if (v > first) {
-            second = first;
-            first = v;
-        } else if (v > second) {
-            second = v;
-        }
-    }
-};
 
 /// Runs `phases` on a team of `threads` (on the calling thread alone when threads == 1 or
 /// the work is not worth a team): the team's loops, written with the worksharing helpers
