@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 namespace abrade {
@@ -61,13 +62,21 @@ TEST(ForcePartitions, CutsEveryListIntoEvenPartitionsThatTwoThreadsShareEqually)
     EXPECT_EQ(ForcePartitions::partitionCount(23882), 12);
 }
 
+// Laid out on one thread or two (build's partitions in parallel), the same layout, and every
+// sphere gathers exactly the forces of its pairs.
 TEST(ForcePartitions, GathersEverySpheresPairForcesWhereverThePartitionsCut) {
-    for (const std::int32_t n : {300, 5300, 20000}) {
-        SCOPED_TRACE(n);
+    for (const auto& [n, threads] : {std::pair{300, 1}, std::pair{5300, 1}, std::pair{20000, 1},
+                                     std::pair{5300, 2}, std::pair{20000, 2}}) {
+        SCOPED_TRACE(::testing::Message() << n << " pairs, " << threads << " threads");
         const std::int32_t spheres = n / 3; // about six pairs a sphere, across partitions
         const std::vector<std::uint64_t> keys = sortedKeys(n, spheres, 11);
         ForcePartitions partitions;
-        partitions.build(keys, std::size_t(spheres));
+        partitions.build(keys, std::size_t(spheres), threads);
+        ForcePartitions alone;
+        alone.build(keys, std::size_t(spheres), 1);
+        ASSERT_EQ(partitions.count(), alone.count());
+        for (std::int32_t k = 0; k < n; ++k)
+            ASSERT_EQ(partitions.pairSlots(k), alone.pairSlots(k)) << "pair " << k;
         // Pair k pushes its first sphere by −f_k and its second by +f_k (f_k = (k, 1, −k)),
         // with torques of 2 f_k on both; the expected sums are summed here directly.
         std::vector<Vec3> force(std::size_t(spheres), Vec3::Zero());

@@ -54,6 +54,38 @@ TEST(MeshWall, AddMeshAndVertexVelocitiesRejectBadInput) {
     EXPECT_THROW(sim.meshVertices(1), std::out_of_range);
 }
 
+// The mesh's largest vertex travel since its search, measured by each thread over the
+// vertices it moves: the largest of all of them, whichever thread moved it (the fastest
+// vertex lies in the second half, the second fastest in the first).
+TEST(MeshWall, TheLargestVertexTravelIsMeasuredWhicheverThreadMovesTheVertex) {
+    for (const int threads : {1, 2}) {
+        SCOPED_TRACE(threads);
+        SimulationSettings s = fixedStep();
+        s.threads = threads;
+        Simulation sim(s);
+        const MaterialId granite = sim.addMaterial(kGranite);
+        const TriangleMesh patch = test::flatGrid(0, 20, 0, 20, 0.1);
+        sim.addMesh(patch, granite);
+        const std::size_t n = patch.vertices.size();
+        ASSERT_EQ(n, 441u); // enough for two threads to share them
+        std::vector<Vec3> velocities(n);
+        for (std::size_t v = 0; v < n; ++v)
+            velocities[v] = Vec3(0.01 * std::sin(Real(v)), 0, 0.02);
+        velocities[3 * n / 4] = Vec3(0.3, -0.4, 0);
+        velocities[n / 4] = Vec3(0, 0.45, 0);
+        sim.setMeshVertexVelocities(0, velocities);
+        sim.run(50);
+        const MeshWall& wall = sim.meshes()[0];
+        Real largest = 0;
+        for (std::size_t v = 0; v < n; ++v)
+            largest =
+                std::max(largest, (wall.mesh.vertices[v] - wall.verticesAtBuild[v]).squaredNorm());
+        EXPECT_EQ(wall.displacementSinceBuild, std::sqrt(largest));
+        // 50 steps of 1e-6 s at 0.5 m/s, the search's vertices the patch's own.
+        EXPECT_NEAR(wall.displacementSinceBuild, 50 * 1e-6 * 0.5, 1e-15);
+    }
+}
+
 TEST(MeshWall, VerticesMoveWithTheirOwnVelocities) {
     Simulation sim(fixedStep());
     const MaterialId granite = sim.addMaterial(kGranite);

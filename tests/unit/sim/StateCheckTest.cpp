@@ -23,9 +23,10 @@ constexpr Real kNaN = std::numeric_limits<Real>::quiet_NaN();
 using test::granite;
 
 // Two lone spheres far apart (no contact), no gravity, no damping, a fixed time step.
-Simulation twoSpheres() {
+Simulation twoSpheres(int threads = 1) {
     SimulationSettings s;
     s.fixedTimeStep = kDt;
+    s.threads = threads;
     Simulation sim(s);
     const MaterialId m = sim.addMaterial(granite());
     sim.addSphere(Vec3(0, 0, 0), kRadius, m);
@@ -149,22 +150,31 @@ TEST(StateCheck, FixedAndPrescribedBodiesAreNotHeldToTheTravelLimit) {
     EXPECT_NO_THROW(sim.run(5));
 }
 
+// The vertices are screened as they move (by whichever thread moves them): a vertex in either
+// thread's half is found, in the step it went bad.
 TEST(StateCheck, NanVertexVelocityOfAMeshNamesTheMeshAndTheVertex) {
-    Simulation sim = twoSpheres();
-    const MaterialId m = sim.addMaterial(Material{"steel", 0, 0, 0.3, 0, true});
-    // A square 2 m below the spheres: no contact.
-    const MeshId mesh = sim.addMesh(
-        test::transformed(test::flatGrid(0, 2, 0, 2, 0.1), Mat3::Identity(), Vec3(0, 0, -2)), m);
-    std::vector<Vec3> velocities(sim.meshVertices(mesh).size(), Vec3::Zero());
-    velocities[5] = Vec3(0, 0, kNaN);
-    sim.run(2);
-    sim.setMeshVertexVelocities(mesh, velocities);
-    const NumericalFault::Details d = faultWithin(sim, 1);
-    EXPECT_EQ(d.mesh, mesh);
-    EXPECT_EQ(d.index, 5);
-    EXPECT_EQ(d.quantity, FaultQuantity::VertexPosition);
-    EXPECT_EQ(d.step, 3);
-    EXPECT_TRUE(std::isnan(d.position.z()));
+    for (const int threads : {1, 2})
+        for (const std::int64_t bad : {5, 400}) {
+            SCOPED_TRACE(::testing::Message() << threads << " threads, vertex " << bad);
+            Simulation sim = twoSpheres(threads);
+            const MaterialId m = sim.addMaterial(Material{"steel", 0, 0, 0.3, 0, true});
+            // A square of 2 m, 2 m below the spheres: no contact; 441 vertices, so that two
+            // threads share them.
+            const MeshId mesh = sim.addMesh(test::transformed(test::flatGrid(0, 20, 0, 20, 0.1),
+                                                              Mat3::Identity(), Vec3(0, 0, -2)),
+                                            m);
+            std::vector<Vec3> velocities(sim.meshVertices(mesh).size(), Vec3::Zero());
+            ASSERT_EQ(velocities.size(), 441u);
+            velocities[std::size_t(bad)] = Vec3(0, 0, kNaN);
+            sim.run(2);
+            sim.setMeshVertexVelocities(mesh, velocities);
+            const NumericalFault::Details d = faultWithin(sim, 1);
+            EXPECT_EQ(d.mesh, mesh);
+            EXPECT_EQ(d.index, bad);
+            EXPECT_EQ(d.quantity, FaultQuantity::VertexPosition);
+            EXPECT_EQ(d.step, 3);
+            EXPECT_TRUE(std::isnan(d.position.z()));
+        }
 }
 
 TEST(StateCheck, AStageIsNamedFirstInTheMessage) {
