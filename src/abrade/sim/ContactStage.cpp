@@ -5,7 +5,9 @@
 #include "abrade/core/ParallelFor.hpp"
 #include "abrade/sim/Simulation.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 namespace abrade {
 
@@ -13,7 +15,8 @@ namespace {
 
 using Accumulator = ForcePartitions::Accumulator;
 
-// Pairs handled per vectorised block of the sphere–sphere loop.
+// Pairs handled per vectorised block of the sphere–sphere loop: at most 64, one bit per lane of
+// the scatter's mask.
 constexpr int kBlock = 64;
 
 // What every contact law here reads and writes, seen as plain numbers: per sphere geometry
@@ -168,6 +171,24 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     writeBack(arrays, start, count, fresh, outs);
 }
 
+// The lanes [0, count) whose flag (1 or 0) is set, as the bits of a word (lane i, bit i). The
+// flags become bytes (a loop the compiler vectorises), then eight bytes at a time one
+// multiplication carries each byte's low bit to the top byte (byte j to bit 56 + j; no two
+// partial products share a bit, so nothing carries), instead of a test and a shift per lane.
+// The lanes from count on hold the previous block's flags and are masked off.
+inline std::uint64_t laneBits(const Real (&flags)[kBlock], int count) {
+    alignas(64) std::uint8_t bytes[kBlock];
+    for (int i = 0; i < kBlock; ++i)
+        bytes[i] = flags[i] != 0 ? 1 : 0;
+    std::uint64_t bits = 0;
+    for (int w = 0; w < kBlock / 8; ++w) {
+        std::uint64_t word;
+        std::memcpy(&word, bytes + 8 * w, sizeof word);
+        bits |= ((word * 0x0102040810204080ULL) >> 56) << (8 * w);
+    }
+    return count == kBlock ? bits : bits & ((std::uint64_t(1) << count) - 1);
+}
+
 // The sphere–plane law's arrays: besides those of every law, each contact's sphere and plane, the
 // planes, and each contact's load on its sphere.
 struct PlaneArrays : LawArrays {
@@ -294,8 +315,13 @@ void Simulation::computeContactForces() {
                 lawOverBlock<true>(arrays, start, count, block);
             else
                 lawOverBlock<false>(arrays, start, count, block);
-            for (int i = 0; i < count; ++i) {
-                if (block.touching[i] == 0) continue;
+            // The touching lanes as bits, visited lowest first: the same pairs in the same order
+            // as a test per lane, without that test's branch, which follows the data and which
+            // the predictor cannot learn once the list is long (B1d 27 000: +9%,
+            // docs/performance.md).
+            const std::uint64_t touchingLanes = laneBits(block.touching, count);
+            for (std::uint64_t lanes = touchingLanes; lanes != 0; lanes &= lanes - 1) {
+                const int i = std::countr_zero(lanes);
                 const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
                 const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
                 const std::array<std::int32_t, 2>& slots = m_partitions.pairSlots(start + i);
