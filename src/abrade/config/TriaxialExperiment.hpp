@@ -151,8 +151,9 @@ struct CellConfig {
 };
 
 /// The default skin of the triaxial stages over the median sphere radius: their motion is a
-/// small fraction of the deposition's, so the thinner list pays for its more frequent builds.
-inline constexpr Real kStageSkinOfMedianRadius = 0.02;
+/// small fraction of the deposition's, so the thinner list pays for its more frequent builds
+/// (0.05 mm for the paper's sample; measured against 0.03-0.2 mm in docs/engine.md).
+inline constexpr Real kStageSkinOfMedianRadius = 0.01;
 
 /// [wear]: the paper's abrasion (paper §3, physics.md §9; docs/wear.md).
 struct WearConfig {
