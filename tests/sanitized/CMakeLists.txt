@@ -119,6 +119,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/sim/MeshWallLoadsTest.cpp
   ${ABRADE_UNIT}/sim/MeshWallTest.cpp
   ${ABRADE_UNIT}/sim/ParallelLoopsTest.cpp
+  ${ABRADE_UNIT}/sim/PairContactBlocksTest.cpp
   ${ABRADE_UNIT}/sim/PartialRebuildTest.cpp
   ${ABRADE_UNIT}/sim/PlaneContactBlocksTest.cpp
   ${ABRADE_UNIT}/sim/SimulationCheckpointTest.cpp

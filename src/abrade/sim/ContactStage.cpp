@@ -87,7 +87,9 @@ struct PairBlock {
     alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
     alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];
     alignas(64) Real armA[kBlock], armB[kBlock];
-    alignas(64) Real touching[kBlock]; // 1 or 0
+    // 1 or 0. Zeroed with the block: laneBits reads all 64 lanes, so a partition's first block,
+    // when shorter, must not read indeterminate values beyond its count.
+    alignas(64) Real touching[kBlock] = {};
     alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
 };
@@ -317,7 +319,7 @@ void Simulation::computeContactForces() {
                 lawOverBlock<false>(arrays, start, count, block);
             // The touching lanes as bits, visited lowest first: the same pairs in the same order
             // as a test per lane, without that test's branch, which follows the data and which
-            // the predictor cannot learn once the list is long (B1d 27 000: +9%,
+            // the predictor cannot learn once the list is long (B1d 27 000: +10%,
             // docs/performance.md).
             const std::uint64_t touchingLanes = laneBits(block.touching, count);
             for (std::uint64_t lanes = touchingLanes; lanes != 0; lanes &= lanes - 1) {
