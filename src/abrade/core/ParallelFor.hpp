@@ -13,6 +13,8 @@
 #include <array>
 #include <cassert>
 #include <cstdint>
+#include <span>
+#include <vector>
 
 namespace abrade {
 
@@ -65,6 +67,38 @@ template <class Body> void shareOf(std::int64_t n, Body&& body) {
 #pragma omp for schedule(static) nowait
     for (std::int64_t i = 0; i < n; ++i)
         body(i);
+}
+
+/// Cuts the items [0, n) into `parts` ranges of about equal total weight, item k weighing
+/// weightBefore(k + 1) − weightBefore(k) (weightBefore: a non-decreasing prefix sum with
+/// weightBefore(0) = 0): part p is [cuts[p], cuts[p + 1]), for rangeShareOf. `cuts` keeps its
+/// storage, so a split made every step allocates nothing.
+template <class WeightBefore>
+void weightedCuts(std::int64_t n, int parts, WeightBefore&& weightBefore,
+                  std::vector<std::int64_t>& cuts) {
+    cuts.assign(std::size_t(parts) + 1, n);
+    cuts[0] = 0;
+    const double total = double(weightBefore(n));
+    std::int64_t k = 0;
+    for (int p = 1; p < parts; ++p) {
+        const double target = total * p / parts;
+        while (k < n && double(weightBefore(k)) < target)
+            ++k;
+        cuts[std::size_t(p)] = k;
+    }
+}
+
+/// Within inTeam: body(i) for i in this thread's part [cuts[t], cuts[t + 1]) of a split made
+/// for the team's size (weightedCuts), for loops whose items differ in cost, where parts of
+/// equal count would leave one thread waiting; no barrier after it. A team of another size
+/// (the runtime may give fewer threads than asked) takes the parts in turns; on the calling
+/// thread alone, every part.
+template <class Body> void rangeShareOf(std::span<const std::int64_t> cuts, Body&& body) {
+    const std::size_t threads = std::size_t(omp_get_num_threads());
+    for (std::size_t part = std::size_t(omp_get_thread_num()); part + 1 < cuts.size();
+         part += threads)
+        for (std::int64_t i = cuts[part]; i < cuts[part + 1]; ++i)
+            body(i);
 }
 
 /// Within inTeam: waits for every thread of the team.

@@ -321,6 +321,9 @@ void Simulation::indexContacts() {
             m_bodies.contactTorque[i].setZero();
         }
     }
+    weightedCuts(
+        std::int64_t(m_activeBodies.size()), m_settings.threads,
+        [&](std::int64_t k) { return m_memberStart[std::size_t(k)] + 2 * k; }, m_activeCuts);
     m_contactMemberLocal.resize(m_contactMembers.size());
     for (std::size_t m = 0; m < m_contactMembers.size(); ++m)
         m_contactMemberLocal[m] = m_spheres.localPosition[std::size_t(m_contactMembers[m])];

@@ -406,9 +406,11 @@ void Simulation::reduceForces() {
     // The bodies' loads and the mesh vertices' in one team: a range of vertices per thread
     // (sumMeshVertexForces), so that sums keep their order for any number of threads.
     const int threads = m_settings.threads;
-    parallelLoops(threads, Loop{nActive, bodyLoads},
-                  Loop{m_meshes.empty() ? 0 : std::int64_t(threads),
-                       [&](std::int64_t part) { sumMeshVertexForces(part, threads); }, 2});
+    const std::int64_t meshParts = m_meshes.empty() ? 0 : threads;
+    inTeam(threads, nActive >= kSerialBelow || meshParts >= 2, [&] {
+        rangeShareOf(m_activeCuts, bodyLoads);
+        shareOf(meshParts, [&](std::int64_t part) { sumMeshVertexForces(part, threads); });
+    });
 
     // Walls: few of them, summed serially in key order.
     for (PlaneWall& w : m_planes)

@@ -223,7 +223,7 @@ Simulation::MotionOutcome Simulation::moveBodies() {
                                      m_meshTravel[m]);
                }
                teamBarrier();
-               shareOf(nActive, place);
+               rangeShareOf(m_activeCuts, place);
                largestTwoOfShare(n, travel, largestTravel);
            });
     m_spheresStale = m_hasIdleMembers;

@@ -347,6 +347,11 @@ private:
     /// Only they are placed and reduced every step.
     std::vector<SphereId> m_contactMembers;
     std::vector<std::int32_t> m_memberStart;
+    /// The active bodies cut into one part per thread of about equal cost (members + 2 per
+    /// body: weightedCuts), for their placement and load sums, whose cost follows the
+    /// members: parts of equal body count left one thread waiting 8 µs of a 60 µs reduction
+    /// in the paper's shear step (docs/performance.md).
+    std::vector<std::int64_t> m_activeCuts;
     /// The contact members' centres in their bodies' frames, in m_contactMembers' order: the
     /// placement of every step reads them in sequence, where the spheres' own store, read at
     /// the members' scattered ids, missed the cache on most of them (perf of the paper's

@@ -40,8 +40,8 @@ static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
 // Not saved: the damping-work tracking (an output choice) and its per-body scratch, the
 // member boxes, measured before every search, the mesh chunks' forces and the meshes'
 // largest travels, written and read within a step, and the contact members' body-frame
-// centres, copied by indexContacts.
-static_assert(sizeof(Simulation) == 2024, "Simulation changed");
+// centres and the active bodies' thread cuts, made by indexContacts.
+static_assert(sizeof(Simulation) == 2048, "Simulation changed");
 #endif
 
 namespace {
