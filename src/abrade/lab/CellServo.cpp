@@ -44,13 +44,22 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
     m_followSpeed.resize(x.size());
     const auto forces = sim.meshVertexForces(m_cell.membrane);
     const Real dt = sim.currentTimeStep();
-    const auto [firstServoed, endServoed] = servoedVertices();
+    // The vertices in parts of whole rings, at least two per part, so that a part that holds
+    // an end ring also holds the ring it follows (drivePart).
+    const std::int64_t rings = m_cell.rows + 1;
+    const std::int64_t parts =
+        std::max<std::int64_t>(1, std::min<std::int64_t>(threads, rings / 2));
+    const auto partVertices = [&](std::int64_t part) {
+        const auto [firstRing, endRing] = partRange(rings, part, parts);
+        return std::array<std::int64_t, 2>{firstRing * m_cell.around, endRing * m_cell.around};
+    };
     // The passes over facets, vertices, contacts and vertex ranges, each sum in an order that
     // does not depend on the number of threads, in one team (inTeam: a team start cost more
     // than some of the passes), each ending in the barrier of its static loop where the next
     // needs its results.
     const auto passes = [&]() {
-    // Where each group's contact shares start (one thread, while the others measure facets).
+    // Where each group's contact shares start, and the chunks cut into parts of about equal
+    // shares (one thread, while the others measure facets).
 #pragma omp single nowait
         {
             m_firstShare[0] = 0;
@@ -60,6 +69,13 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
                     m_firstShare[std::size_t(g)] + (membrane ? contacts.contacts(g).size() : 0);
             }
             m_shares.resize(m_firstShare.back());
+            weightedCuts(
+                chunks, threads,
+                [&](std::int64_t c) {
+                    return m_firstShare[std::size_t(
+                        c < chunks ? contacts.chunkBegin(std::int32_t(c)) : groups)];
+                },
+                m_chunkCuts);
         }
 #pragma omp for schedule(static)
         for (std::int64_t t = 0; t < nTriangles; ++t) {
@@ -81,11 +97,10 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
         // surface at its contacts, weighted alike: each contact's shares (the costly part,
         // whose reads of the contacts and their bodies miss the cache), by chunk of groups,
         // noting the lowest and highest vertex each chunk's shares reach ...
-#pragma omp for schedule(static)
-        for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {
+        rangeShareOf(m_chunkCuts, [&](std::int64_t chunk) {
             std::int32_t lowest = std::numeric_limits<std::int32_t>::max(), highest = -1;
-            const std::int32_t end = contacts.chunkEnd(chunk);
-            for (std::int32_t g = contacts.chunkBegin(chunk); g < end; ++g) {
+            const std::int32_t end = contacts.chunkEnd(std::int32_t(chunk));
+            for (std::int32_t g = contacts.chunkBegin(std::int32_t(chunk)); g < end; ++g) {
                 if (contacts.mesh(g) != m_cell.membrane) continue;
                 const BodyId b = contacts.body(g);
                 ContactShares* share = m_shares.data() + m_firstShare[std::size_t(g)];
@@ -109,14 +124,16 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
                 }
             }
             m_chunkVertices[std::size_t(chunk)] = {lowest, highest};
-        }
-        // ... then the sums in group order: one range of vertices per part, from the chunks
-        // whose shares reach into it, so each vertex's sum is in share order whatever the
-        // number of threads (and a thread mostly reads the shares it wrote: chunks follow the
-        // bodies, vertices the rows).
-#pragma omp for schedule(static)
-        for (std::int64_t part = 0; part < threads; ++part) {
-            const auto [lo, hi] = partRange(nVertices, part, threads);
+        });
+        teamBarrier();
+        // ... then the sums in group order: one part of the vertices per thread, from the
+        // chunks whose shares reach into it, so each vertex's sum is in share order whatever
+        // the number of threads (and a thread mostly reads the shares it wrote: chunks follow
+        // the bodies, vertices the rows); then, with `drive`, the part's velocities, which
+        // need nothing from another part: no barrier between them.
+#pragma omp for schedule(static) nowait
+        for (std::int64_t part = 0; part < parts; ++part) {
+            const auto [lo, hi] = partVertices(part);
             std::fill(m_stiffness.begin() + lo, m_stiffness.begin() + hi, 0);
             std::fill(m_followSpeed.begin() + lo, m_followSpeed.begin() + hi, 0);
             for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {
@@ -132,11 +149,11 @@ void MembraneServo::updateGeometry(const Simulation& sim, const DriveRequest* dr
                         m_followSpeed[std::size_t(v)] += m_shares[k].speed[corner];
                     }
             }
-            for (std::int32_t v = lo; v < hi; ++v)
+            for (std::int64_t v = lo; v < hi; ++v)
                 if (m_stiffness[std::size_t(v)] > 0)
                     m_followSpeed[std::size_t(v)] /= m_stiffness[std::size_t(v)];
+            if (drive) drivePart(*drive, forces, dt, std::size_t(lo), std::size_t(hi));
         }
-        if (drive) drivePasses(*drive, forces, dt, firstServoed, endServoed);
     };
     inTeam(threads, /*worthATeam=*/true, passes);
 }
@@ -146,12 +163,11 @@ std::pair<std::size_t, std::size_t> MembraneServo::servoedVertices() const {
     return {around, std::size_t(m_cell.rows) * around};
 }
 
-void MembraneServo::drivePasses(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
-                                std::size_t first, std::size_t end) {
-    // Static loops of updateGeometry's team, after its sums (see DriveRequest).
+void MembraneServo::drivePart(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
+                              std::size_t lo, std::size_t hi) {
     const std::span<Vec3> velocities = drive.velocities;
-#pragma omp for schedule(static)
-    for (std::size_t v = first; v < end; ++v) {
+    const auto [first, end] = servoedVertices();
+    for (std::size_t v = std::max(lo, first); v < std::min(hi, end); ++v) {
         const Vec3& n = m_normals[v];
         const Real area = m_areaVectors[v].norm();
         // Particles push the membrane outward; the pressure pushes it in over the vertex's area.
@@ -169,15 +185,19 @@ void MembraneServo::drivePasses(const DriveRequest& drive, std::span<const Vec3>
         velocities[v] = speed * n;
     }
     // Each end ring follows its neighbour ring radially, so the end rows stay upright: ring
-    // 0 is [0, first), ring `rows` is [end, end + first).
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < first; ++k) {
-        velocities[k] = velocities[first + k];
-        velocities[end + k] = velocities[end - first + k];
-        velocities[k].z() = velocities[end + k].z() = 0;
-    }
-#pragma omp for schedule(static)
-    for (std::size_t v = 0; v < velocities.size(); ++v)
+    // 0 is [0, first), ring `rows` is [end, end + first); a part holding an end ring holds
+    // its neighbour too.
+    if (lo == 0)
+        for (std::size_t k = 0; k < first; ++k) {
+            velocities[k] = velocities[first + k];
+            velocities[k].z() = 0;
+        }
+    if (hi == velocities.size())
+        for (std::size_t k = 0; k < first; ++k) {
+            velocities[end + k] = velocities[end - first + k];
+            velocities[end + k].z() = 0;
+        }
+    for (std::size_t v = lo; v < hi; ++v)
         velocities[v] += ringAxialVelocity(m_cell, v, drive.topSpeed);
 }
 

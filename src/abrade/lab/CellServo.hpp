@@ -91,10 +91,11 @@ private:
     /// k_v u_v Δt / relaxation, was a lag of several % of p at the paper's rate
     /// (docs/triaxial-cell.md). With `drive`, then the vertex velocities.
     void updateGeometry(const Simulation& sim, const DriveRequest* drive = nullptr);
-    /// The loops of `drive` (updateGeometry's team, or one thread): vertices [first, end) are
-    /// the servoed ones, `forces` the vertex forces of the last step.
-    void drivePasses(const DriveRequest& drive, std::span<const Vec3> forces, Real dt,
-                     std::size_t first, std::size_t end);
+    /// The velocities `drive` asks for, of the vertices [lo, hi) (whole rings, and at least
+    /// two: an end ring's neighbour is in the same part), from `forces`, the vertex forces of
+    /// the last step, and this part's sums of updateGeometry.
+    void drivePart(const DriveRequest& drive, std::span<const Vec3> forces, Real dt, std::size_t lo,
+                   std::size_t hi);
     /// The vertices the servo balances, [first, end): all but the two end rings.
     std::pair<std::size_t, std::size_t> servoedVertices() const;
 
@@ -113,6 +114,8 @@ private:
     std::vector<ContactShares> m_shares;   ///< the membrane's contacts in group order
     /// Per chunk of contact groups: the lowest and highest vertex its shares reach.
     std::vector<std::array<std::int32_t, 2>> m_chunkVertices;
+    /// The mesh chunks cut into one part per thread of about equal shares (weightedCuts).
+    std::vector<std::int64_t> m_chunkCuts;
     std::vector<Real> m_stiffness;   ///< normal contact stiffness each vertex carries, N/m
     std::vector<Real> m_followSpeed; ///< u_v, m/s along the vertex normal
 };
