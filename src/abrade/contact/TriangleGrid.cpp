@@ -19,6 +19,7 @@ void TriangleGrid::build(const TriangleMesh& mesh) {
     m_centres.resize(n);
     m_radii.resize(n);
     m_normals.resize(n);
+    m_sides.resize(n);
     m_maxRadius = 0;
     for (std::size_t t = 0; t < n; ++t) {
         const auto& tri = mesh.triangles[t];
@@ -30,7 +31,22 @@ void TriangleGrid::build(const TriangleMesh& mesh) {
             {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
         const Vec3 cross = triangleCross(a, b, c);
         const Real area2 = cross.norm();
-        m_normals[t] = area2 > 0 ? Vec3(cross / area2) : Vec3::Zero();
+        const Vec3 normal = area2 > 0 ? Vec3(cross / area2) : Vec3::Zero();
+        m_normals[t] = normal;
+        const std::array<const Vec3*, 3> corner{&a, &b, &c};
+        for (std::size_t k = 0; k < 3; ++k) {
+            // The edge turned a quarter about the right-hand normal points away from the
+            // triangle; its length is the edge's.
+            const Vec3& start = *corner[k];
+            const Vec3 edge = *corner[(k + 1) % 3] - start;
+            const Real length = edge.norm();
+            const Vec3 side = length > 0 ? Vec3(edge.cross(normal) / length) : Vec3::Zero();
+            m_sides[t].normal[k] = side;
+            // The triangle's extent along the side normal: the largest over its corners,
+            // so the bound holds even where roundoff tilts the normal of a sliver.
+            m_sides[t].distance[k] =
+                std::max({side.dot(a - centre), side.dot(b - centre), side.dot(c - centre)});
+        }
         m_centres[t] = centre;
         m_radii[t] = radius;
         m_maxRadius = std::max(m_maxRadius, radius);

@@ -4,6 +4,7 @@
 #include "abrade/core/Types.hpp"
 #include "abrade/shape/TriangleMesh.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -33,6 +34,19 @@ public:
     /// distance from x to the triangle's plane: a lower bound of the distance to the
     /// triangle, cheaper than the closest point (0 for a degenerate triangle).
     const Vec3& planeNormal(std::int32_t t) const { return m_normals[std::size_t(t)]; }
+    /// The side planes of triangle t: for each edge k (corners k to k + 1), the unit normal
+    /// m_k of the edge in the triangle's plane, pointing away from the triangle, and the
+    /// triangle's extent h_k = max over its corners v of m_k·(v − c_t) (the edge's distance
+    /// from the centroid). The triangle lies where m_k·(x − c_t) ≤ h_k for every k, so a point
+    /// with m_k·(x − c_t) ≥ h_k + d for some k is at least d from it: with the plane distance,
+    /// a lower bound that rejects the points beside the triangle, which its bounding sphere
+    /// and plane let through. A zero normal for a degenerate triangle or edge, which then
+    /// rejects nothing.
+    struct SidePlanes {
+        std::array<Vec3, 3> normal;
+        std::array<Real, 3> distance;
+    };
+    const SidePlanes& sidePlanes(std::int32_t t) const { return m_sides[std::size_t(t)]; }
 
 private:
     std::int32_t cellOf(Real x, int axis) const;
@@ -40,6 +54,7 @@ private:
     std::vector<Vec3> m_centres;
     std::vector<Real> m_radii;
     std::vector<Vec3> m_normals; ///< unit normals (zero for a degenerate triangle)
+    std::vector<SidePlanes> m_sides;
     Real m_maxRadius = 0;
     Vec3 m_lo = Vec3::Zero(), m_hi = Vec3::Zero(); ///< box of the bounding-sphere centres
     Real m_inverseCell = 0;

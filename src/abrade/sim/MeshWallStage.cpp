@@ -22,6 +22,14 @@ namespace {
 // the distances and displacements it is compared with carry about 1e-16 of it.
 constexpr Real kClearanceRoundoff = 1e-10;
 
+// Relative allowance for roundoff in the side-plane filter of the mesh candidates: its dot
+// products carry about 1e-16 of their offsets, and a filter may let through more, never less.
+constexpr Real kSideRoundoff = 1e-9;
+
+// The lanes of the widest vectors the mesh candidates' filters may run in (8 doubles in
+// AVX-512), to which their arrays are padded.
+constexpr std::size_t kFilterLanes = 8;
+
 // How many groups ahead the contact loop asks the cache for what a group reads
 // (prefetchGroup): about the groups it works through while a load from memory arrives.
 constexpr std::int32_t kPrefetchGroupsAhead = 6;
@@ -71,22 +79,33 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
                                       Real margin, MeshScratch& scratch,
                                       std::vector<MeshCandidate>& out) const {
     // Every sphere whose surface comes within the margin of a triangle: first the triangles
-    // near the body's bounding sphere, then for each member the triangles near it by
-    // bounding sphere and by distance to their plane, then the exact distance.
+    // near the body's bounding sphere; then the members within reach of the slab that holds
+    // them; for each of those, the triangles near it by bounding sphere, by distance to their
+    // plane and to their side planes; then the exact distance.
     const TriangleMesh& wall = m_meshes[mesh].mesh;
     std::vector<std::int32_t>& triangles = scratch.triangles;
     triangles.clear();
     grid.query(m_bodies.position[body], m_bodies.boundingRadius[body] + margin, triangles);
     if (triangles.empty()) return;
-    // The two filters are most of the cost (a clump near the membrane has 200 members and
-    // about 120 triangles near it): they run over plain arrays, vectorised, and only the
-    // triangles that pass both get the exact distance.
+    // The filters are most of the cost (a clump near the membrane has 200 members and about
+    // 40 triangles near it): they run over plain arrays, vectorised, and only the triangles
+    // that pass them all get the exact distance.
     const std::size_t nt = triangles.size();
-    scratch.resize(nt);
+    // Padded to whole vectors with triangles infinitely far (lanes that pass no test): with
+    // 40 triangles the scalar tail of the loop took most of the filters' time (perf).
+    const std::size_t lanes = (nt + kFilterLanes - 1) / kFilterLanes * kFilterLanes;
+    scratch.resize(lanes);
+    for (std::size_t k = nt; k < lanes; ++k) {
+        scratch.cx[k] = scratch.cy[k] = scratch.cz[k] = std::numeric_limits<Real>::max();
+        scratch.radius[k] = scratch.nx[k] = scratch.ny[k] = scratch.nz[k] = 0;
+        for (std::size_t e = 0; e < 3; ++e)
+            scratch.sx[e][k] = scratch.sy[e][k] = scratch.sz[e][k] = scratch.sh[e][k] = 0;
+    }
     for (std::size_t k = 0; k < nt; ++k) {
         const std::int32_t t = triangles[k];
         const Vec3& c = grid.boundCentre(t);
         const Vec3& n = grid.planeNormal(t);
+        const TriangleGrid::SidePlanes& sides = grid.sidePlanes(t);
         scratch.cx[k] = c.x();
         scratch.cy[k] = c.y();
         scratch.cz[k] = c.z();
@@ -94,11 +113,46 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         scratch.nx[k] = n.x();
         scratch.ny[k] = n.y();
         scratch.nz[k] = n.z();
+        for (std::size_t e = 0; e < 3; ++e) {
+            scratch.sx[e][k] = sides.normal[e].x();
+            scratch.sy[e][k] = sides.normal[e].y();
+            scratch.sz[e][k] = sides.normal[e].z();
+            scratch.sh[e][k] = sides.distance[e];
+        }
+    }
+    // A slab across the triangles near the body: along their mean normal N, every point of
+    // them lies in [low, high] (offsets from the body's centre), so a member can come within
+    // reach of one only if its own offset along N is within reach of that range. For a
+    // body at a smooth wall this leaves the members on the wall's side, and spares the
+    // others the loop over the triangles. Valid for any unit N; with no mean normal (a
+    // thin closed shape), a slab that keeps every member.
+    const Vec3& centre = m_bodies.position[body];
+    Vec3 slabNormal = Vec3::Zero();
+    for (std::size_t k = 0; k < nt; ++k)
+        slabNormal += grid.planeNormal(triangles[k]);
+    const Real slabNorm = slabNormal.norm();
+    Real low = -std::numeric_limits<Real>::infinity(), high = -low;
+    if (slabNorm > 0.5) {
+        slabNormal /= slabNorm;
+        low = high =
+            slabNormal.dot(wall.vertices[std::size_t(wall.triangles[triangles[0]][0])] - centre);
+        for (std::size_t k = 0; k < nt; ++k)
+            for (const std::int32_t v : wall.triangles[std::size_t(triangles[k])]) {
+                const Real offset = slabNormal.dot(wall.vertices[std::size_t(v)] - centre);
+                low = std::min(low, offset);
+                high = std::max(high, offset);
+            }
     }
     const Real *cx = scratch.cx.data(), *cy = scratch.cy.data(), *cz = scratch.cz.data();
     const Real *rt = scratch.radius.data(), *nx = scratch.nx.data(), *ny = scratch.ny.data(),
                *nz = scratch.nz.data();
-    std::uint8_t* near = scratch.near.data();
+    const Real *sx0 = scratch.sx[0].data(), *sy0 = scratch.sy[0].data(),
+               *sz0 = scratch.sz[0].data(), *sh0 = scratch.sh[0].data();
+    const Real *sx1 = scratch.sx[1].data(), *sy1 = scratch.sy[1].data(),
+               *sz1 = scratch.sz[1].data(), *sh1 = scratch.sh[1].data();
+    const Real *sx2 = scratch.sx[2].data(), *sy2 = scratch.sy[2].data(),
+               *sz2 = scratch.sz[2].data(), *sh2 = scratch.sh[2].data();
+    std::int64_t* near = scratch.near.data();
     // The margin beyond the skin is the travel that is not reset by this search (the body's
     // since its own search, or the walls' since theirs), so it comes off the clearance.
     const Real notReset = margin - m_settings.skin;
@@ -107,17 +161,28 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         const SphereGeometry& g = m_spheres.geometry[std::size_t(s)];
         if (g.radius == 0) continue; // merged into its parent by wear
         const Real reach = g.radius + margin;
+        const Real across = slabNormal.dot(g.position - centre);
+        const Real slabReach = reach + kSideRoundoff * (std::abs(low) + std::abs(high) + reach);
+        if (!(across > low - slabReach && across < high + slabReach)) continue;
         const Real px = g.position.x(), py = g.position.y(), pz = g.position.z();
-        // Both tests in full for every triangle (& rather than &&), so that the loop has no
+        // Every test in full for every triangle (& rather than &&), so that the loop has no
         // branch and vectorises: with && GCC made it a scalar loop with a jump per triangle,
-        // 60% of the search's time (perf, session 24).
+        // 60% of the search's time (perf, session 24). The side planes reject the members
+        // beside a triangle, near its plane and its bounding sphere: without them 24 of 25
+        // exact distances found nothing (the 0.3% shear test, session 30).
         int closeCount = 0;
 #pragma omp simd reduction(+ : closeCount)
-        for (std::size_t k = 0; k < nt; ++k) {
+        for (std::size_t k = 0; k < lanes; ++k) {
             const Real dx = px - cx[k], dy = py - cy[k], dz = pz - cz[k];
             const Real bound = reach + rt[k];
+            // The side planes' reach, with an allowance for the roundoff of their dot
+            // products (offsets of at most `bound`): they only filter.
+            const Real side = reach + kSideRoundoff * bound;
             const bool close = (dx * dx + dy * dy + dz * dz < bound * bound) &
-                               (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach);
+                               (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach) &
+                               (sx0[k] * dx + sy0[k] * dy + sz0[k] * dz < sh0[k] + side) &
+                               (sx1[k] * dx + sy1[k] * dy + sz1[k] * dz < sh1[k] + side) &
+                               (sx2[k] * dx + sy2[k] * dy + sz2[k] * dz < sh2[k] + side);
             near[k] = close;
             closeCount += close;
         }

@@ -277,10 +277,17 @@ private:
     struct MeshScratch {
         std::vector<std::int32_t> triangles;
         std::vector<Real> cx, cy, cz, radius, nx, ny, nz;
-        std::vector<std::uint8_t> near;
+        std::array<std::vector<Real>, 3> sx, sy, sz, sh; ///< side planes, by edge
+        /// Whether each triangle passed the filters, as wide as the numbers: with bytes GCC
+        /// vectorised the filters 64 triangles at a time, and ran the 40 of a body in its
+        /// scalar tail.
+        std::vector<std::int64_t> near;
         void resize(std::size_t n) {
             for (std::vector<Real>* a : {&cx, &cy, &cz, &radius, &nx, &ny, &nz})
                 a->resize(n);
+            for (std::size_t e = 0; e < 3; ++e)
+                for (std::vector<Real>* a : {&sx[e], &sy[e], &sz[e], &sh[e]})
+                    a->resize(n);
             near.resize(n);
         }
     };

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 #include <string>
 #include <vector>
@@ -122,6 +123,57 @@ TEST(TriangleGrid, PlaneDistanceIsALowerBoundOfTheTriangleDistance) {
         }
     }
     EXPECT_GT(equal, 100);
+}
+
+TEST(TriangleGrid, SidePlanesBoundTheTriangleDistanceFromBelow) {
+    // m_k·(x − c_t) − h_k never exceeds the distance to the triangle, and equals it for a
+    // point in the triangle's plane beside the middle of an edge, where the closest point is
+    // on that edge.
+    std::mt19937_64 random(31);
+    std::uniform_real_distribution<Real> unit(-1, 1);
+    int tight = 0;
+    for (const NamedMesh& m : meshes()) {
+        TriangleGrid grid;
+        grid.build(m.mesh);
+        for (std::size_t t = 0; t < m.mesh.triangles.size(); t += 5) {
+            const auto& tri = m.mesh.triangles[t];
+            const std::array<Vec3, 3> corner{m.mesh.vertices[std::size_t(tri[0])],
+                                             m.mesh.vertices[std::size_t(tri[1])],
+                                             m.mesh.vertices[std::size_t(tri[2])]};
+            const std::int32_t id = std::int32_t(t);
+            const Vec3& c = grid.boundCentre(id);
+            const Real size = grid.boundRadius(id);
+            const TriangleGrid::SidePlanes& sides = grid.sidePlanes(id);
+            const auto expectBelow = [&](const Vec3& x, const char* what) {
+                const TriangleClosestPoint p =
+                    closestPointOnTriangle(x, corner[0], corner[1], corner[2]);
+                const Real distance = (x - p.point).norm();
+                for (std::size_t k = 0; k < 3; ++k)
+                    EXPECT_LE(sides.normal[k].dot(x - c) - sides.distance[k],
+                              distance + 1e-12 * size)
+                        << m.name << " triangle " << t << " side " << k << ", " << what;
+            };
+            for (int q = 0; q < 20; ++q)
+                expectBelow(c + 2 * size * Vec3(unit(random), unit(random), unit(random)),
+                            "a random point");
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (sides.normal[k].squaredNorm() == 0) continue;
+                // Half the triangle's size beyond the middle of edge k, in its plane.
+                const Vec3 beside =
+                    0.5 * (corner[k] + corner[(k + 1) % 3]) + 0.5 * size * sides.normal[k];
+                expectBelow(beside, "beside an edge");
+                const TriangleClosestPoint p =
+                    closestPointOnTriangle(beside, corner[0], corner[1], corner[2]);
+                if (isEdgeRegion(p.region) && regionIndex(p.region) == int(k)) {
+                    EXPECT_NEAR(sides.normal[k].dot(beside - c) - sides.distance[k],
+                                (beside - p.point).norm(), 1e-12 * size)
+                        << m.name << " triangle " << t << " side " << k;
+                    ++tight;
+                }
+            }
+        }
+    }
+    EXPECT_GT(tight, 100);
 }
 
 TEST(TriangleGrid, EmptyMeshFindsNothing) {

@@ -108,6 +108,57 @@ TEST(MeshWall, VerticesMoveWithTheirOwnVelocities) {
 
 // Spheres of lone bodies and of 7-sphere clumps scattered in a shell along the inside of the
 // membrane (radius 0.15 m, 4320 triangles), some overlapping it, some beyond the skin.
+// Counts of a broad-phase check: spheres with candidates, and candidates.
+struct BroadPhaseCounts {
+    std::size_t spheresWithCandidates = 0, candidates = 0;
+};
+
+// Every sphere's candidate triangles of the mesh (the only one) are those within its radius
+// + skin by the exact closest point, found by testing every triangle.
+BroadPhaseCounts expectBruteForceCandidates(Simulation& sim, const TriangleMesh& mesh, Real skin) {
+    const SphereStore& spheres = sim.spheres();
+    const MeshContactList& list = sim.meshContacts();
+    BroadPhaseCounts counts;
+    for (std::size_t s = 0; s < spheres.size(); ++s) {
+        const SphereGeometry& g = spheres.geometry[s];
+        std::vector<std::int32_t> expected;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            const auto& tri = mesh.triangles[t];
+            const TriangleClosestPoint p = closestPointOnTriangle(
+                g.position, mesh.vertices[std::size_t(tri[0])], mesh.vertices[std::size_t(tri[1])],
+                mesh.vertices[std::size_t(tri[2])]);
+            if ((g.position - p.point).norm() < g.radius + skin)
+                expected.push_back(std::int32_t(t));
+        }
+        std::vector<std::int32_t> found;
+        const SphereId id = SphereId(s);
+        EXPECT_LE(list.endGroup(id) - list.firstGroup(id), 1); // one mesh: at most one group
+        for (std::int32_t group = list.firstGroup(id); group < list.endGroup(id); ++group)
+            found.assign(list.candidates(group).begin(), list.candidates(group).end());
+        EXPECT_EQ(found, expected) << "sphere " << s;
+        counts.candidates += found.size();
+        counts.spheresWithCandidates += !found.empty();
+    }
+    return counts;
+}
+
+// A clump of seven spheres of radius 4 mm, a cross 12 mm across, at x with orientation q.
+BodyDescription cross(const Vec3& x, const Quat& q, MaterialId material) {
+    BodyDescription d;
+    const Real r = 4e-3;
+    d.members = {{Vec3::Zero(), r}};
+    for (int k = 0; k < 3; ++k) {
+        d.members.push_back({6e-3 * Vec3::Unit(k), r});
+        d.members.push_back({-6e-3 * Vec3::Unit(k), r});
+    }
+    d.mass = 1e-3;
+    d.principalInertia = Vec3::Constant(1e-8);
+    d.position = x;
+    d.orientation = q.normalized();
+    d.material = material;
+    return d;
+}
+
 TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
     SimulationSettings settings = fixedStep();
     settings.skin = 2e-3;
@@ -126,53 +177,54 @@ TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
     for (int i = 0; i < 300; ++i)
         sim.addSphere(shellPoint(0.135, 0.152), 3e-3 + 5e-3 * unit(random), granite);
     for (int i = 0; i < 100; ++i) {
-        BodyDescription d;
-        const Real r = 4e-3;
-        d.members = {{Vec3::Zero(), r}};
-        for (int k = 0; k < 3; ++k) {
-            d.members.push_back({6e-3 * Vec3::Unit(k), r});
-            d.members.push_back({-6e-3 * Vec3::Unit(k), r});
-        }
-        d.mass = 1e-3;
-        d.principalInertia = Vec3::Constant(1e-8);
-        d.position = shellPoint(0.13, 0.148);
-        d.orientation = Quat(unit(random), unit(random), unit(random), unit(random));
-        d.material = granite;
-        sim.addBody(d);
+        const Vec3 x = shellPoint(0.13, 0.148);
+        sim.addBody(
+            cross(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
     }
     const auto start = std::chrono::steady_clock::now();
     sim.timeStep(); // prepares: the first contact-list build
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    const SphereStore& spheres = sim.spheres();
-    const MeshContactList& list = sim.meshContacts();
-    std::size_t candidates = 0, spheresWithCandidates = 0;
-    for (std::size_t s = 0; s < spheres.size(); ++s) {
-        const SphereGeometry& g = spheres.geometry[s];
-        std::vector<std::int32_t> expected;
-        for (std::size_t t = 0; t < membrane.triangles.size(); ++t) {
-            const auto& tri = membrane.triangles[t];
-            const TriangleClosestPoint p = closestPointOnTriangle(
-                g.position, membrane.vertices[std::size_t(tri[0])],
-                membrane.vertices[std::size_t(tri[1])], membrane.vertices[std::size_t(tri[2])]);
-            if ((g.position - p.point).norm() < g.radius + settings.skin)
-                expected.push_back(std::int32_t(t));
-        }
-        std::vector<std::int32_t> found;
-        const SphereId id = SphereId(s);
-        ASSERT_LE(list.endGroup(id) - list.firstGroup(id), 1); // one mesh: at most one group
-        for (std::int32_t group = list.firstGroup(id); group < list.endGroup(id); ++group)
-            found.assign(list.candidates(group).begin(), list.candidates(group).end());
-        ASSERT_EQ(found, expected) << "sphere " << s;
-        candidates += found.size();
-        spheresWithCandidates += !found.empty();
-    }
-    EXPECT_GT(spheresWithCandidates, 200u);
-    EXPECT_GT(candidates, 1000u);
+    const BroadPhaseCounts counts = expectBruteForceCandidates(sim, membrane, settings.skin);
+    EXPECT_GT(counts.spheresWithCandidates, 200u);
+    EXPECT_GT(counts.candidates, 1000u);
     std::printf("membrane broad phase: %zu of %zu spheres near the membrane, %zu candidate "
                 "triangles, all equal to the brute-force search; first build %.1f ms\n",
-                spheresWithCandidates, spheres.size(), candidates, seconds * 1e3);
+                counts.spheresWithCandidates, sim.spheres().size(), counts.candidates,
+                seconds * 1e3);
+}
+
+TEST(MeshWall, BroadPhaseFindsEveryTriangleAtTheEdgesAndCornersOfABox) {
+    // Clumps about the faces, edges and corners of a closed box, inside and out: the triangles
+    // near a clump face several ways (or cancel out), so the filters' slab along their mean
+    // normal and their side planes meet every case. A skin as wide as a member, so that many
+    // triangles are near.
+    SimulationSettings settings = fixedStep();
+    settings.skin = 4e-3;
+    Simulation sim(settings);
+    const MaterialId granite = sim.addMaterial(kGranite);
+    const Vec3 lo(-0.05, -0.04, -0.03), hi(0.05, 0.04, 0.03);
+    const TriangleMesh box = test::boxMesh(lo, hi);
+    sim.addMesh(box, granite);
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<Real> unit(0, 1);
+    for (int i = 0; i < 200; ++i) {
+        // Near a random point of the surface: each coordinate at its face, edge or corner with
+        // a chance of one in three, else anywhere across the box.
+        Vec3 x;
+        for (int a = 0; a < 3; ++a) {
+            const Real side = unit(random) < 0.5 ? lo[a] : hi[a];
+            x[a] = unit(random) < 1.0 / 3 ? side : lo[a] + (hi[a] - lo[a]) * unit(random);
+        }
+        x += 0.02 * Vec3(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
+        sim.addBody(
+            cross(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
+    }
+    sim.timeStep(); // prepares: the first contact-list build
+    const BroadPhaseCounts counts = expectBruteForceCandidates(sim, box, settings.skin);
+    EXPECT_GT(counts.spheresWithCandidates, 300u);
+    EXPECT_GT(counts.candidates, 600u);
 }
 
 // A sphere held still while a wall approaches it from 5 skins away at 1 m/s and presses
