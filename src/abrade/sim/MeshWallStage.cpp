@@ -22,9 +22,10 @@ namespace {
 // the distances and displacements it is compared with carry about 1e-16 of it.
 constexpr Real kClearanceRoundoff = 1e-10;
 
-// Relative allowance for roundoff in the side-plane filter of the mesh candidates: its dot
-// products carry about 1e-16 of their offsets, and a filter may let through more, never less.
-constexpr Real kSideRoundoff = 1e-9;
+// Relative allowance for roundoff in the slab and side-plane filters of the mesh candidates:
+// their dot products carry about 1e-16 of their offsets, and a filter may let through more,
+// never less.
+constexpr Real kFilterRoundoff = 1e-9;
 
 // The lanes of the widest vectors the mesh candidates' filters may run in (8 doubles in
 // AVX-512), to which their arrays are padded.
@@ -131,11 +132,11 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
     for (std::size_t k = 0; k < nt; ++k)
         slabNormal += grid.planeNormal(triangles[k]);
     const Real slabNorm = slabNormal.norm();
-    Real low = -std::numeric_limits<Real>::infinity(), high = -low;
+    constexpr Real kInfinity = std::numeric_limits<Real>::infinity();
+    Real low = -kInfinity, high = kInfinity;
     if (slabNorm > 0.5) {
         slabNormal /= slabNorm;
-        low = high =
-            slabNormal.dot(wall.vertices[std::size_t(wall.triangles[triangles[0]][0])] - centre);
+        low = kInfinity, high = -kInfinity;
         for (std::size_t k = 0; k < nt; ++k)
             for (const std::int32_t v : wall.triangles[std::size_t(triangles[k])]) {
                 const Real offset = slabNormal.dot(wall.vertices[std::size_t(v)] - centre);
@@ -162,7 +163,7 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         if (g.radius == 0) continue; // merged into its parent by wear
         const Real reach = g.radius + margin;
         const Real across = slabNormal.dot(g.position - centre);
-        const Real slabReach = reach + kSideRoundoff * (std::abs(low) + std::abs(high) + reach);
+        const Real slabReach = reach + kFilterRoundoff * (std::abs(low) + std::abs(high) + reach);
         if (!(across > low - slabReach && across < high + slabReach)) continue;
         const Real px = g.position.x(), py = g.position.y(), pz = g.position.z();
         // Every test in full for every triangle (& rather than &&), so that the loop has no
@@ -177,7 +178,7 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
             const Real bound = reach + rt[k];
             // The side planes' reach, with an allowance for the roundoff of their dot
             // products (offsets of at most `bound`): they only filter.
-            const Real side = reach + kSideRoundoff * bound;
+            const Real side = reach + kFilterRoundoff * bound;
             const bool close = (dx * dx + dy * dy + dz * dz < bound * bound) &
                                (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach) &
                                (sx0[k] * dx + sy0[k] * dy + sz0[k] * dz < sh0[k] + side) &

@@ -25,6 +25,13 @@ struct NamedMesh {
     TriangleMesh mesh;
 };
 
+// The corners of triangle t of `mesh`.
+std::array<Vec3, 3> cornersOf(const TriangleMesh& mesh, std::size_t t) {
+    const auto& tri = mesh.triangles[t];
+    return {mesh.vertices[std::size_t(tri[0])], mesh.vertices[std::size_t(tri[1])],
+            mesh.vertices[std::size_t(tri[2])]};
+}
+
 std::vector<NamedMesh> meshes() {
     TriangleMesh apart;
     apart.vertices = {Vec3(0, 0, 0), Vec3(1e-3, 0, 0),  Vec3(0, 1e-3, 0),
@@ -97,10 +104,7 @@ TEST(TriangleGrid, PlaneDistanceIsALowerBoundOfTheTriangleDistance) {
         TriangleGrid grid;
         grid.build(m.mesh);
         for (std::size_t t = 0; t < m.mesh.triangles.size(); t += 7) {
-            const auto& tri = m.mesh.triangles[t];
-            const Vec3& a = m.mesh.vertices[std::size_t(tri[0])];
-            const Vec3& b = m.mesh.vertices[std::size_t(tri[1])];
-            const Vec3& c = m.mesh.vertices[std::size_t(tri[2])];
+            const auto [a, b, c] = cornersOf(m.mesh, t);
             const std::int32_t id = std::int32_t(t);
             for (int q = 0; q < 20; ++q) {
                 const Vec3 x =
@@ -136,10 +140,7 @@ TEST(TriangleGrid, SidePlanesBoundTheTriangleDistanceFromBelow) {
         TriangleGrid grid;
         grid.build(m.mesh);
         for (std::size_t t = 0; t < m.mesh.triangles.size(); t += 5) {
-            const auto& tri = m.mesh.triangles[t];
-            const std::array<Vec3, 3> corner{m.mesh.vertices[std::size_t(tri[0])],
-                                             m.mesh.vertices[std::size_t(tri[1])],
-                                             m.mesh.vertices[std::size_t(tri[2])]};
+            const std::array<Vec3, 3> corner = cornersOf(m.mesh, t);
             const std::int32_t id = std::int32_t(t);
             const Vec3& c = grid.boundCentre(id);
             const Real size = grid.boundRadius(id);

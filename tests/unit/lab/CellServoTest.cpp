@@ -213,5 +213,40 @@ TEST(MembraneServo, ManyContactsOnTwoThreadsGiveTheFollowSpeedsOfOneThread) {
     EXPECT_GT(largest, 0.01); // the spheres' speeds reach the membrane
 }
 
+// The servo's sums and drive run on parts of whole rings, at least two a part (one part per
+// thread, fewer when the rings run short): on 2, 3 and 5 threads the velocities are those of
+// one thread to the last bit, and with the top platen moving the end rings follow their
+// neighbours radially and ride with the platens axially (0 at the bottom, the platen's speed
+// at the top: kRows = 8 divides it exactly).
+TEST(MembraneServo, EveryPartOfTheRingsGivesTheVelocitiesOfOneThreadAndEndRingsFollow) {
+    const Real topSpeed = -0.01, pressure = 1;
+    const ServoSettings settings;
+    const auto velocitiesOn = [&](int threads) {
+        TriaxialCell cell;
+        Simulation sim = pressedMembrane(threads, cell);
+        MembraneServo servo(cell, settings);
+        servo.drive(sim, pressure, topSpeed);
+        const auto& v = sim.meshes()[std::size_t(cell.membrane)].vertexVelocities;
+        return std::vector<Vec3>(v.begin(), v.end());
+    };
+    const std::vector<Vec3> one = velocitiesOn(1);
+    ASSERT_EQ(one.size(), std::size_t((kRows + 1) * kAround));
+    for (const int threads : {2, 3, 5}) {
+        const std::vector<Vec3> many = velocitiesOn(threads);
+        for (std::size_t v = 0; v < one.size(); ++v)
+            EXPECT_TRUE(many[v] == one[v]) << threads << " threads, vertex " << v;
+    }
+    const std::size_t top = std::size_t(kRows * kAround);
+    int outward = 0;
+    for (std::size_t k = 0; k < std::size_t(kAround); ++k) {
+        EXPECT_EQ(one[k].z(), 0) << k;
+        EXPECT_EQ(one[k].head<2>(), one[kAround + k].head<2>()) << k;
+        EXPECT_EQ(one[top + k].z(), topSpeed) << k;
+        EXPECT_EQ(one[top + k].head<2>(), one[top - kAround + k].head<2>()) << k;
+        outward += one[k].head<2>().norm() > 0;
+    }
+    EXPECT_EQ(outward, kAround); // the end rings move radially, not only axially
+}
+
 } // namespace cell_servo_test
 } // namespace abrade
