@@ -35,19 +35,35 @@ constexpr Real kBoxRoundoff = 1e-12;
 // that `other` bounds: within radius + margin of its bounding sphere and of its box. The box is
 // the tighter bound for an elongated stone, whose bounding sphere holds much empty space.
 void membersNear(const SphereStore& spheres, SphereId first, std::int32_t count,
-                 const MemberBounds& other, Real margin, std::vector<SphereId>& out) {
+                 const MemberBounds& other, Real margin, std::vector<std::int64_t>& flags,
+                 std::vector<SphereId>& out) {
     out.clear();
+    flags.resize(std::size_t(count));
+    std::int64_t* near = flags.data();
+    const SphereGeometry* g = spheres.geometry.data() + first;
     const Real reach = other.radius + margin;
-    for (SphereId s = first; s < first + count; ++s) {
-        const SphereGeometry& g = spheres.geometry[s];
-        const Real r = g.radius + reach;
-        const Vec3 offset = g.position - other.centre;
+    const Real cx = other.centre.x(), cy = other.centre.y(), cz = other.centre.z();
+    const Mat3& m = other.toFrame;
+    const Real hx = other.half.x() + margin + kBoxRoundoff,
+               hy = other.half.y() + margin + kBoxRoundoff,
+               hz = other.half.z() + margin + kBoxRoundoff;
+    // Every test in full for every member (& rather than &&), over the members' geometry in
+    // place, so that the loop has no branch and vectorises; then the members that passed.
+#pragma omp simd
+    for (std::int32_t k = 0; k < count; ++k) {
+        const Real radius = g[k].radius;
+        const Real dx = g[k].position.x() - cx, dy = g[k].position.y() - cy,
+                   dz = g[k].position.z() - cz;
+        const Real r = radius + reach;
+        const Real fx = std::abs(m(0, 0) * dx + m(0, 1) * dy + m(0, 2) * dz);
+        const Real fy = std::abs(m(1, 0) * dx + m(1, 1) * dy + m(1, 2) * dz);
+        const Real fz = std::abs(m(2, 0) * dx + m(2, 1) * dy + m(2, 2) * dz);
         // A member of radius 0 (merged into its parent by wear) takes part in no contact.
-        if (!(g.radius > 0 && offset.squaredNorm() < r * r)) continue;
-        const Vec3 inFrame = (other.toFrame * offset).cwiseAbs();
-        const Real grow = g.radius + margin + kBoxRoundoff;
-        if ((inFrame.array() < other.half.array() + grow).all()) out.push_back(s);
+        near[k] = (radius > 0) & (dx * dx + dy * dy + dz * dz < r * r) & (fx < hx + radius) &
+                  (fy < hy + radius) & (fz < hz + radius);
     }
+    for (std::int32_t k = 0; k < count; ++k)
+        if (near[k]) out.push_back(first + k);
 }
 
 // Keeps the members of `kept` that can come within `margin` of a member of `others`: those
@@ -136,9 +152,9 @@ void Simulation::appendMemberPairs(std::int32_t i, std::int32_t j, Real margin,
                             m_memberBoxes[std::size_t(b)]};
     };
     membersNear(m_spheres, m_bodies.firstSphere[i], m_bodies.sphereCount[i], boundsOf(j), margin,
-                nearA);
+                scratch.flags, nearA);
     membersNear(m_spheres, m_bodies.firstSphere[j], m_bodies.sphereCount[j], boundsOf(i), margin,
-                nearB);
+                scratch.flags, nearB);
     keepNearMembersOf(m_spheres, nearA, margin, nearB);
     keepNearMembersOf(m_spheres, nearB, margin, nearA);
     // Every member of one near every member of the other: most of a build's time. The test

@@ -248,6 +248,7 @@ private:
     /// the second body as plain arrays of centre and radius with a flag per member, for the
     /// vectorised pair test.
     struct MemberScratch {
+        std::vector<std::int64_t> flags;
         std::vector<SphereId> nearA, nearB;
         std::vector<Real> bx, by, bz, br;
         std::vector<std::uint8_t> touches;
