@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -171,23 +172,30 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         // 60% of the search's time (perf, session 24). The side planes reject the members
         // beside a triangle, near its plane and its bounding sphere: without them 24 of 25
         // exact distances found nothing (the 0.3% shear test, session 30).
-        int closeCount = 0;
-#pragma omp simd reduction(+ : closeCount)
-        for (std::size_t k = 0; k < lanes; ++k) {
-            const Real dx = px - cx[k], dy = py - cy[k], dz = pz - cz[k];
-            const Real bound = reach + rt[k];
-            // The side planes' reach, with an allowance for the roundoff of their dot
-            // products (offsets of at most `bound`): they only filter.
-            const Real side = reach + kFilterRoundoff * bound;
-            const bool close = (dx * dx + dy * dy + dz * dz < bound * bound) &
-                               (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach) &
-                               (sx0[k] * dx + sy0[k] * dy + sz0[k] * dz < sh0[k] + side) &
-                               (sx1[k] * dx + sy1[k] * dy + sz1[k] * dz < sh1[k] + side) &
-                               (sx2[k] * dx + sy2[k] * dy + sz2[k] * dz < sh2[k] + side);
-            near[k] = close;
-            closeCount += close;
+        // One vector's lanes at a time, a loop of a fixed count, counting by lane: over all
+        // the lanes at once, GCC peeled up to 7 lanes in scalar code to align the flags'
+        // stores, and a count reduced at every vector went through the stack (perf).
+        std::array<std::int64_t, kFilterLanes> closeByLane{};
+        for (std::size_t block = 0; block < lanes; block += kFilterLanes) {
+#pragma omp simd
+            for (std::size_t k = block; k < block + kFilterLanes; ++k) {
+                const Real dx = px - cx[k], dy = py - cy[k], dz = pz - cz[k];
+                const Real bound = reach + rt[k];
+                // The side planes' reach, with an allowance for the roundoff of their dot
+                // products (offsets of at most `bound`): they only filter.
+                const Real side = reach + kFilterRoundoff * bound;
+                const bool close = (dx * dx + dy * dy + dz * dz < bound * bound) &
+                                   (std::abs(nx[k] * dx + ny[k] * dy + nz[k] * dz) < reach) &
+                                   (sx0[k] * dx + sy0[k] * dy + sz0[k] * dz < sh0[k] + side) &
+                                   (sx1[k] * dx + sy1[k] * dy + sz1[k] * dz < sh1[k] + side) &
+                                   (sx2[k] * dx + sy2[k] * dy + sz2[k] * dz < sh2[k] + side);
+                near[k] = close;
+                closeByLane[k - block] += close;
+            }
         }
-        if (closeCount == 0) continue;
+        if (std::all_of(closeByLane.begin(), closeByLane.end(),
+                        [](std::int64_t count) { return count == 0; }))
+            continue;
         for (std::size_t k = 0; k < nt; ++k) {
             if (!near[k]) continue;
             const std::int32_t t = triangles[k];
