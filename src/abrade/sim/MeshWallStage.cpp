@@ -172,9 +172,10 @@ void Simulation::appendMeshCandidates(std::size_t mesh, const TriangleGrid& grid
         // 60% of the search's time (perf, session 24). The side planes reject the members
         // beside a triangle, near its plane and its bounding sphere: without them 24 of 25
         // exact distances found nothing (the 0.3% shear test, session 30).
-        // One vector's lanes at a time, a loop of a fixed count, counting by lane: over all
-        // the lanes at once, GCC peeled up to 7 lanes in scalar code to align the flags'
-        // stores, and a count reduced at every vector went through the stack (perf).
+        // One vector's lanes at a time, a loop of a fixed count, with a count per lane kept
+        // across the vectors: in the loop over all the lanes at once perf found a tenth of
+        // the search's samples in the horizontal sum of its count and as many in scalar code
+        // about the loop; reduced at every vector, the sum went through the stack.
         std::array<std::int64_t, kFilterLanes> closeByLane{};
         for (std::size_t block = 0; block < lanes; block += kFilterLanes) {
 #pragma omp simd

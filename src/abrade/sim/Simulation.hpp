@@ -244,9 +244,10 @@ private:
     /// (the walls' travel since their search); the other bodies' kept.
     void rebuildFastBodyWallCandidates(std::span<const std::int32_t> fastBodies,
                                        std::span<const std::uint8_t> isFast, Real walls);
-    /// Scratch of appendMemberPairs: the members of each body near the other, and those of
-    /// the second body as plain arrays of centre and radius with a flag per member, for the
-    /// vectorised pair test.
+    /// Scratch of appendMemberPairs: a flag per member for the vectorised first filter
+    /// (membersNear), the members of each body near the other, and those of the second body
+    /// as plain arrays of centre and radius with a flag per member, for the vectorised pair
+    /// test.
     struct MemberScratch {
         std::vector<std::int64_t> flags;
         std::vector<SphereId> nearA, nearB;
