@@ -13,7 +13,7 @@ namespace abrade {
 namespace {
 
 /// Steps between two convergence checks.
-constexpr int kCheckInterval = 100;
+constexpr int kStepsBetweenConvergenceChecks = 100;
 
 bool within(Real value, Real target, Real tolerance) {
     return std::abs(value - target) <= tolerance * target;
@@ -36,7 +36,7 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
     auto lastReport = Clock::now();
     IsotropicResult result;
     while (true) {
-        for (int k = 0; k < kCheckInterval; ++k) {
+        for (int k = 0; k < kStepsBetweenConvergenceChecks; ++k) {
             membrane.drive(sim, p, topPlatenServoSpeed(sim, cell, p, servo));
             sim.step();
             wear.afterStep(sim);
@@ -70,7 +70,7 @@ IsotropicResult compressIsotropically(Simulation& sim, const TriaxialCell& cell,
                 result.topStress, result.unbalancedRatio));
         const std::int64_t n = checkpoints.interval;
         if (checkpoints.save && n > 0 &&
-            sim.stepCount() / n != (sim.stepCount() - kCheckInterval) / n)
+            sim.stepCount() / n != (sim.stepCount() - kStepsBetweenConvergenceChecks) / n)
             checkpoints.save(state);
     }
     // The walls stop where the stage left them.

@@ -25,7 +25,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// Steps between two looks at the state while a phase runs (the stats cost O(bodies)).
-constexpr std::int64_t kCheckInterval = 200;
+constexpr std::int64_t kStepsBetweenLooks = 200;
 /// Gap between the deposited packing and the top platen at the start, m.
 constexpr Real kPlatenGap = 2e-3;
 /// The platen approaches the sample this many times faster than it compacts it.
@@ -88,7 +88,7 @@ public:
             // rest): the speed counts once the largest clump could have fallen its own size.
             const Real speedCountsFrom = m_state.phaseStart + fallTime(m_sim, sample.gravity);
             while (true) {
-                m_sim.run(kCheckInterval);
+                m_sim.run(kStepsBetweenLooks);
                 const Real ratio = largestUnbalancedOverWeight(m_sim);
                 // A pass over bodies and contacts: taken only when the speed is a criterion.
                 const std::optional<Real> speed =
@@ -127,7 +127,7 @@ public:
             bool& touching = m_state.touching;
             if (fresh) setCellMotion(m_sim, m_cell, -kApproachFactor * speed, {});
             while (true) {
-                m_sim.run(kCheckInterval / 10);
+                m_sim.run(kStepsBetweenLooks / 10);
                 const Real stress = platenStresses(m_sim, m_cell).second;
                 if (!touching && stress > 0) {
                     touching = true;
