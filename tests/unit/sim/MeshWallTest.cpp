@@ -106,8 +106,6 @@ TEST(MeshWall, VerticesMoveWithTheirOwnVelocities) {
     EXPECT_EQ(sim.meshes()[0].vertexVelocities, velocities);
 }
 
-// Spheres of lone bodies and of 7-sphere clumps scattered in a shell along the inside of the
-// membrane (radius 0.15 m, 4320 triangles), some overlapping it, some beyond the skin.
 // Counts of a broad-phase check: spheres with candidates, and candidates.
 struct BroadPhaseCounts {
     std::size_t spheresWithCandidates = 0, candidates = 0;
@@ -143,7 +141,7 @@ BroadPhaseCounts expectBruteForceCandidates(Simulation& sim, const TriangleMesh&
 }
 
 // A clump of seven spheres of radius 4 mm, a cross 12 mm across, at x with orientation q.
-BodyDescription cross(const Vec3& x, const Quat& q, MaterialId material) {
+BodyDescription crossClump(const Vec3& x, const Quat& q, MaterialId material) {
     BodyDescription d;
     const Real r = 4e-3;
     d.members = {{Vec3::Zero(), r}};
@@ -159,6 +157,8 @@ BodyDescription cross(const Vec3& x, const Quat& q, MaterialId material) {
     return d;
 }
 
+// Spheres of lone bodies and of 7-sphere clumps scattered in a shell along the inside of the
+// membrane (radius 0.15 m, 4320 triangles), some overlapping it, some beyond the skin.
 TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
     SimulationSettings settings = fixedStep();
     settings.skin = 2e-3;
@@ -179,7 +179,7 @@ TEST(MeshWall, BroadPhaseFindsEveryTriangleWithinTheSkinOfEverySphere) {
     for (int i = 0; i < 100; ++i) {
         const Vec3 x = shellPoint(0.13, 0.148);
         sim.addBody(
-            cross(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
+            crossClump(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
     }
     const auto start = std::chrono::steady_clock::now();
     sim.timeStep(); // prepares: the first contact-list build
@@ -219,7 +219,7 @@ TEST(MeshWall, BroadPhaseFindsEveryTriangleAtTheEdgesAndCornersOfABox) {
         }
         x += 0.02 * Vec3(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
         sim.addBody(
-            cross(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
+            crossClump(x, Quat(unit(random), unit(random), unit(random), unit(random)), granite));
     }
     sim.timeStep(); // prepares: the first contact-list build
     const BroadPhaseCounts counts = expectBruteForceCandidates(sim, box, settings.skin);

@@ -176,6 +176,29 @@ TEST(VerletSkin, AMemberMergedByWearLeavesTheListAtTheNextStep) {
     EXPECT_EQ(scene.sim.sphereContacts().size(), 0u);
 }
 
+// A member of radius 0 (merged into its parent by wear) is no candidate even where another
+// sphere reaches over it: a lone sphere pressed 2.5 mm into a clump's live member has the
+// merged member, inside the clump's box, 4.5 mm from its centre, within its radius. Only the
+// live pair is listed.
+TEST(VerletSkin, AMemberOfRadiusZeroIsNoCandidateEvenWhereASphereReachesOverIt) {
+    Simulation sim(fixedSkinAndStep(1e-3, 1e-7));
+    const MaterialId m = sim.addMaterial(granite());
+    BodyDescription d;
+    d.members = {Sphere{Vec3(0, 0, 0), 0.01}, Sphere{Vec3(0.008, 0, 0), 0.004}};
+    d.mass = 0.01;
+    d.principalInertia = Vec3(2e-7, 3e-7, 4e-7);
+    d.material = m;
+    const BodyId clump = sim.addBody(d);
+    sim.setMotion(clump, Motion::Fixed);
+    const BodyId lone = sim.addSphere(Vec3(0.0125, 0, 0), 0.005, m);
+    sim.setMotion(lone, Motion::Fixed);
+    const std::vector<Sphere> merged{d.members[0], Sphere{Vec3(0.008, 0, 0), 0}};
+    sim.reshapeBody(clump, merged, ReshapeScene::massProperties(Vec3::Zero()));
+    sim.step();
+    const std::vector<std::uint64_t> expected{pairKey(0, sim.bodies().firstSphere[lone])};
+    EXPECT_EQ(sim.sphereContacts().keys, expected);
+}
+
 // A spinning three-sphere clump whose bottom member alone is near the floor: only that member
 // is placed during the steps; reading the spheres places the other two where the body is.
 TEST(ContactMembers, MembersOutsideEveryContactArePlacedWhenTheSpheresAreRead) {
