@@ -24,6 +24,18 @@ template <class T> bool sameBits(const T& a, const T& b) {
     return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 
+/// Bitwise equality of two contact sets' histories and outputs, column by column (a struct of
+/// vectors, not compared as raw bytes).
+inline bool sameBits(const HistoryColumns& a, const HistoryColumns& b) {
+    return sameBits(a.shearX, b.shearX) && sameBits(a.shearY, b.shearY) &&
+           sameBits(a.shearZ, b.shearZ) && sameBits(a.slidingDistance, b.slidingDistance) &&
+           sameBits(a.frictionalWork, b.frictionalWork);
+}
+inline bool sameBits(const OutputColumns& a, const OutputColumns& b) {
+    return sameBits(a.normalForce, b.normalForce) && sameBits(a.sliding, b.sliding) &&
+           sameBits(a.overlap, b.overlap);
+}
+
 /// Every number of the mesh contacts of a step, in group order (MeshWallContact has padding,
 /// so it is not compared as raw bytes): keys, candidates, contacts, loads.
 inline std::vector<Real> flattenMeshContacts(const MeshContactList& list) {

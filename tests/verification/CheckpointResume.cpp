@@ -101,8 +101,9 @@ TEST(CheckpointResume, ContinuesBitForBitWithOneOrTwoThreads) {
     {
         Simulation probe = Simulation::restore(CheckpointReader(directory / "saved1.ck"), 1);
         std::size_t springs = 0;
-        for (const ShearHistory& h : probe.sphereContacts().history)
-            springs += h.shearForce.squaredNorm() > 0;
+        const HistoryColumns& history = probe.sphereContacts().history;
+        for (std::size_t k = 0; k < history.size(); ++k)
+            springs += history[k].shearForce.squaredNorm() > 0;
         std::size_t pushed = 0; // touching the moving plane
         for (std::size_t k = 0; k < probe.wallContacts().size(); ++k)
             pushed += keySecond(probe.wallContacts().keys[k]) == 0 &&

@@ -5,8 +5,10 @@ namespace abrade {
 void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys, const DroppedPair& dropped) {
     // Outputs are carried with the history, so that statistics and the time-step estimate
     // read between a rebuild and the next force pass still see every touching contact.
-    std::vector<ShearHistory> carried(sortedKeys.size());
-    std::vector<ContactOutput> carriedOutput(sortedKeys.size());
+    HistoryColumns carried;
+    OutputColumns carriedOutput;
+    carried.assignEmpty(sortedKeys.size());
+    carriedOutput.assignEmpty(sortedKeys.size());
     std::size_t old = 0;
     for (std::size_t i = 0; i < sortedKeys.size(); ++i) {
         while (old < keys.size() && keys[old] < sortedKeys[i]) {
@@ -14,8 +16,8 @@ void ContactSet::rebuild(std::vector<std::uint64_t>&& sortedKeys, const DroppedP
             ++old;
         }
         if (old < keys.size() && keys[old] == sortedKeys[i]) {
-            carried[i] = history[old];
-            carriedOutput[i] = output[old];
+            carried.set(i, history[old]);
+            carriedOutput.set(i, output[old]);
             ++old;
         }
     }

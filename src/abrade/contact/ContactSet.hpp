@@ -32,13 +32,58 @@ inline std::int32_t keySecond(std::uint64_t key) {
     return std::int32_t(key & 0xffffffffu);
 }
 
+/// The histories of a set's contacts (ShearHistory), a column per component, so that the
+/// contact laws' vectorised loops read and write them as contiguous lanes instead of copying
+/// them in and out of lanes (docs/performance.md, session 32).
+struct HistoryColumns {
+    std::vector<Real> shearX, shearY, shearZ; ///< ShearHistory::shearForce, N
+    std::vector<Real> slidingDistance;        ///< ShearHistory::slidingDistance, m
+    std::vector<Real> frictionalWork;         ///< ShearHistory::frictionalWork, J
+
+    std::size_t size() const { return shearX.size(); }
+    /// Contact k's history, a copy: const, so that assigning to it is an error, not a no-op.
+    const ShearHistory operator[](std::size_t k) const {
+        return ShearHistory{Vec3(shearX[k], shearY[k], shearZ[k]), slidingDistance[k],
+                            frictionalWork[k]};
+    }
+    void set(std::size_t k, const ShearHistory& h) {
+        shearX[k] = h.shearForce.x(), shearY[k] = h.shearForce.y(), shearZ[k] = h.shearForce.z();
+        slidingDistance[k] = h.slidingDistance, frictionalWork[k] = h.frictionalWork;
+    }
+    /// n contacts with no history.
+    void assignEmpty(std::size_t n) {
+        for (std::vector<Real>* column :
+             {&shearX, &shearY, &shearZ, &slidingDistance, &frictionalWork})
+            column->assign(n, 0);
+    }
+};
+
+/// The outputs of a set's contacts (ContactOutput), a column per component, like HistoryColumns.
+struct OutputColumns {
+    std::vector<Real> normalForce, sliding, overlap; ///< as in ContactOutput
+
+    std::size_t size() const { return normalForce.size(); }
+    /// Contact k's output, a copy (const, like HistoryColumns').
+    const ContactOutput operator[](std::size_t k) const {
+        return ContactOutput{normalForce[k], sliding[k], overlap[k]};
+    }
+    void set(std::size_t k, const ContactOutput& o) {
+        normalForce[k] = o.normalForce, sliding[k] = o.sliding, overlap[k] = o.overlap;
+    }
+    /// n contacts with no output (not touching).
+    void assignEmpty(std::size_t n) {
+        for (std::vector<Real>* column : {&normalForce, &sliding, &overlap})
+            column->assign(n, 0);
+    }
+};
+
 /// Candidate pairs, their history and outputs, all indexed alike.
 struct ContactSet {
     std::vector<std::uint64_t> keys;  ///< sorted ascending
     std::vector<std::int32_t> first;  ///< keyFirst of each key (plain indices for the kernels)
     std::vector<std::int32_t> second; ///< keySecond of each key
-    std::vector<ShearHistory> history;
-    std::vector<ContactOutput> output;
+    HistoryColumns history;
+    OutputColumns output;
 
     std::size_t size() const { return keys.size(); }
 

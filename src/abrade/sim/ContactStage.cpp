@@ -20,48 +20,36 @@ using Accumulator = ForcePartitions::Accumulator;
 constexpr int kBlock = 64;
 
 // What every contact law here reads and writes, seen as plain numbers: per sphere geometry
-// (x y z r) and motion (v ω), per contact history (F_s ΣS ΣW) and output (F_n S δ).
+// (x y z r) and motion (v ω), and the columns of the contact set, per contact history (F_s ΣS
+// ΣW) and output (F_n S δ), which the laws' vectorised loops read and write as lanes.
 struct LawArrays {
     const Real* geometry;
     const Real* motion;
-    Real* history;
-    Real* output;
+    Real* shearX;
+    Real* shearY;
+    Real* shearZ;
+    Real* slidingDistance;
+    Real* frictionalWork;
+    Real* normalForce;
+    Real* sliding;
+    Real* overlap;
     Real dt;
 };
 
-// Copies the histories of contacts [start, start + count) into lanes.
-inline void stageHistories(const LawArrays& arrays, std::int64_t start, int count,
-                           Real (&hist)[5][kBlock]) {
-    for (int i = 0; i < count; ++i)
-        for (int c = 0; c < 5; ++c)
-            hist[c][i] = arrays.history[5 * (start + i) + c];
-}
-
-// Writes the lanes of new histories and outputs back to contacts [start, start + count).
-inline void writeBack(const LawArrays& arrays, std::int64_t start, int count,
-                      const Real (&fresh)[5][kBlock], const Real (&outs)[3][kBlock]) {
-    for (int i = 0; i < count; ++i) {
-        const std::int64_t k = start + i;
-        for (int c = 0; c < 5; ++c)
-            arrays.history[5 * k + c] = fresh[c][i];
-        for (int c = 0; c < 3; ++c)
-            arrays.output[3 * k + c] = outs[c][i];
-    }
-}
-
-// The history and output lane i of a block keeps after the law, the same for every law: a
-// contact that does not touch gets no force and loses its shear spring, and keeps its ΣS and
-// ΣW. (sx, sy, sz), slide and work are the law's shear force, ΣS and ΣW, fn, sliding and
-// overlap its F_n, S and δ. Returns the factor of the force and torque, 1 or 0. Inline, in the
-// laws' vectorised loops: multiplications and selects.
-inline Real settleLane(bool touches, int i, Real sx, Real sy, Real sz, Real slide, Real work,
-                       Real fn, Real sliding, Real overlap, const Real (&hist)[5][kBlock],
-                       Real (&fresh)[5][kBlock], Real (&outs)[3][kBlock]) {
+// What contact k keeps after the law, the same for every law: a contact that does not touch
+// gets no force and loses its shear spring, and keeps its ΣS and ΣW. (sx, sy, sz), slide and
+// work are the law's shear force, ΣS and ΣW (wasSlide and wasWork those it started from), fn,
+// sliding and overlap its F_n, S and δ. Returns the factor of the force and torque, 1 or 0.
+// Inline, in the laws' vectorised loops: multiplications and selects.
+inline Real settleContact(const LawArrays& arrays, bool touches, std::int64_t k, Real sx, Real sy,
+                          Real sz, Real slide, Real work, Real wasSlide, Real wasWork, Real fn,
+                          Real sliding, Real overlap) {
     const Real keep = touches ? Real(1) : Real(0);
-    fresh[0][i] = keep * sx, fresh[1][i] = keep * sy, fresh[2][i] = keep * sz;
-    fresh[3][i] = touches ? slide : hist[3][i];
-    fresh[4][i] = touches ? work : hist[4][i];
-    outs[0][i] = keep * fn, outs[1][i] = keep * sliding, outs[2][i] = overlap;
+    arrays.shearX[k] = keep * sx, arrays.shearY[k] = keep * sy, arrays.shearZ[k] = keep * sz;
+    arrays.slidingDistance[k] = touches ? slide : wasSlide;
+    arrays.frictionalWork[k] = touches ? work : wasWork;
+    arrays.normalForce[k] = keep * fn, arrays.sliding[k] = keep * sliding;
+    arrays.overlap[k] = overlap;
     return keep;
 }
 
@@ -78,8 +66,8 @@ struct PairArrays : LawArrays {
 };
 
 // One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
-// the block-local arrays the law stages its history and pair constants in, so that its vectorised
-// loop reads and writes only contiguous lanes and gathered sphere data. One struct, so that their
+// the block-local arrays the law stages its pair constants in, so that its vectorised loop reads
+// and writes only contiguous lanes and gathered sphere data. One struct, so that their
 // placement relative to each other is this one and not whatever the compiler's stack layout makes
 // of the rest of the translation unit: B1d has run 20% slower with the same code and another
 // placement of separate arrays (docs/performance.md).
@@ -90,7 +78,6 @@ struct PairBlock {
     // 1 or 0. Zeroed with the block: laneBits reads all 64 lanes, so a partition's first block,
     // when shorter, must not read indeterminate values beyond its count.
     alignas(64) Real touching[kBlock] = {};
-    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
 };
 
@@ -108,14 +95,10 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     const PairParams* __restrict pairTable = arrays.pairTable;
     const std::int32_t nMaterials = arrays.nMaterials;
     const Real dt = arrays.dt;
-    // History and pair constants are staged in the block's arrays first.
-    auto& hist = block.hist;
-    auto& fresh = block.fresh;
-    auto& outs = block.outs;
+    // Pair constants are staged in the block's arrays first.
     Real* __restrict eStar = block.eStar;
     Real* __restrict gStar = block.gStar;
     Real* __restrict friction = block.friction;
-    stageHistories(arrays, start, count, hist);
     if constexpr (!Uniform)
         for (int i = 0; i < count; ++i) {
             const std::int64_t k = start + i;
@@ -152,15 +135,16 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         const Real rn = rx * nx + ry * ny + rz * nz;
         const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt, duz = (rz - rn * nz) * dt;
         const Real twist = 0.5 * dt * (nx * (wax + wbx) + ny * (way + wby) + nz * (waz + wbz));
-        Real sx = hist[0][i], sy = hist[1][i], sz = hist[2][i];
-        Real slide = hist[3][i], work = hist[4][i];
+        Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
+        const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
+        Real slide = wasSlide, work = wasWork;
         law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
         Real fxk, fyk, fzk, fn, sliding, kn, ks;
         law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
                           Uniform ? uniform : PairParams{eStar[i], gStar[i], friction[i]}, sx, sy,
                           sz, slide, work, fxk, fyk, fzk, fn, sliding, kn, ks);
-        const Real keep = settleLane(touches, i, sx, sy, sz, slide, work, fn, sliding, overlap,
-                                     hist, fresh, outs);
+        const Real keep = settleContact(arrays, touches, k, sx, sy, sz, slide, work, wasSlide,
+                                        wasWork, fn, sliding, overlap);
         fxk *= keep, fyk *= keep, fzk *= keep;
         // Both contact arms lie along n, so each torque is −arm · (n × F).
         block.fx[i] = fxk, block.fy[i] = fyk, block.fz[i] = fzk;
@@ -170,7 +154,6 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         block.armA[i] = armA, block.armB[i] = armB;
         block.touching[i] = keep;
     }
-    writeBack(arrays, start, count, fresh, outs);
 }
 
 // The lanes [0, count) whose flag (1 or 0) is set, as the bits of a word (lane i, bit i). The
@@ -201,18 +184,17 @@ struct PlaneArrays : LawArrays {
 };
 
 // One block of sphere–plane contacts, staged like a PairBlock: the plane's point, normal and
-// velocity and the pair constants of each contact, its history, and what the law hands back.
+// velocity and the pair constants of each contact, and what the law hands back.
 struct PlaneBlock {
     alignas(64) Real point[3][kBlock], normal[3][kBlock], velocity[3][kBlock];
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
-    alignas(64) Real hist[5][kBlock], fresh[5][kBlock], outs[3][kBlock];
     alignas(64) Real load[6][kBlock];
 };
 
 // The law over sphere–plane contacts [start, start + count), the plane as body A and the sphere
 // as B: the arithmetic of sphereWallStep (law::wallIncrement, law::wallTorque), branch-free like
-// lawOverBlock so that it vectorises, each lane settled by settleLane. `pairOf(plane, sphere)`
-// gives the pair constants.
+// lawOverBlock so that it vectorises, each contact settled by settleContact. `pairOf(plane,
+// sphere)` gives the pair constants.
 template <class PairOf>
 void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
                        const PairOf& pairOf, PlaneBlock& block) {
@@ -220,11 +202,7 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
     const Real* __restrict G = arrays.geometry;
     const Real* __restrict M = arrays.motion;
     const Real dt = arrays.dt;
-    auto& hist = block.hist;
-    auto& fresh = block.fresh;
-    auto& outs = block.outs;
     auto& load = block.load;
-    stageHistories(arrays, start, count, hist);
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
         const std::int32_t w = arrays.plane[k];
@@ -253,20 +231,20 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
         law::wallIncrement(nx, ny, nz, arm, M[m + 0], M[m + 1], M[m + 2], M[m + 3], M[m + 4],
                            M[m + 5], block.velocity[0][i], block.velocity[1][i],
                            block.velocity[2][i], dt, dux, duy, duz, twist);
-        Real sx = hist[0][i], sy = hist[1][i], sz = hist[2][i];
-        Real slide = hist[3][i], work = hist[4][i];
+        Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
+        const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
+        Real slide = wasSlide, work = wasWork;
         law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
         Real fx, fy, fz, fn, sliding, kn, ks;
         law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz,
                           PairParams{block.eStar[i], block.gStar[i], block.friction[i]}, sx, sy, sz,
                           slide, work, fx, fy, fz, fn, sliding, kn, ks);
-        const Real keep = settleLane(touches, i, sx, sy, sz, slide, work, fn, sliding, overlap,
-                                     hist, fresh, outs);
+        const Real keep = settleContact(arrays, touches, k, sx, sy, sz, slide, work, wasSlide,
+                                        wasWork, fn, sliding, overlap);
         fx *= keep, fy *= keep, fz *= keep;
         load[0][i] = fx, load[1][i] = fy, load[2][i] = fz;
         law::wallTorque(nx, ny, nz, arm, fx, fy, fz, load[3][i], load[4][i], load[5][i]);
     }
-    writeBack(arrays, start, count, fresh, outs);
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
         arrays.loads[k] = Accumulator{Vec3(load[0][i], load[1][i], load[2][i]),
@@ -284,10 +262,19 @@ void Simulation::computeContactForces() {
     // The layouts are pinned by static_asserts; a cast, not a member access, so that empty
     // stores (null data) stay defined.
     const auto lawArrays = [&](ContactSet& contacts) {
+        HistoryColumns& h = contacts.history;
+        OutputColumns& o = contacts.output;
         return LawArrays{reinterpret_cast<const Real*>(geometry),
                          reinterpret_cast<const Real*>(motion),
-                         reinterpret_cast<Real*>(contacts.history.data()),
-                         reinterpret_cast<Real*>(contacts.output.data()), dt};
+                         h.shearX.data(),
+                         h.shearY.data(),
+                         h.shearZ.data(),
+                         h.slidingDistance.data(),
+                         h.frictionalWork.data(),
+                         o.normalForce.data(),
+                         o.sliding.data(),
+                         o.overlap.data(),
+                         dt};
     };
     const PairArrays arrays{lawArrays(m_sphereContacts),
                             m_sphereContacts.first.data(),

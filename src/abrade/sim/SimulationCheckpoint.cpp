@@ -26,7 +26,7 @@ static_assert(sizeof(ForcePartitions::Accumulator) == 6 * sizeof(Real));
 // docs/checkpoint-format.md, bump kCheckpointVersion, then update the figure here.
 static_assert(sizeof(BodyStore) == 22 * sizeof(std::vector<Real>), "BodyStore changed");
 static_assert(sizeof(SphereStore) == 5 * sizeof(std::vector<Real>), "SphereStore changed");
-static_assert(sizeof(ContactSet) == 5 * sizeof(std::vector<Real>), "ContactSet changed");
+static_assert(sizeof(ContactSet) == 11 * sizeof(std::vector<Real>), "ContactSet changed");
 // MeshContactList's clearances are not saved: refill leaves them unknown (no group skipped
 // until the next search), which changes the cost of the steps after a resume, not their results.
 // Nor are its groups' bodies, which refill takes from the spheres'.
@@ -41,15 +41,33 @@ static_assert(sizeof(MeshWallContact) == 144, "MeshWallContact changed");
 // member boxes, measured before every search, the mesh chunks' forces and the meshes'
 // largest travels, written and read within a step, and the contact members' body-frame
 // centres and the active bodies' thread cuts, made by indexContacts.
-static_assert(sizeof(Simulation) == 2048, "Simulation changed");
+static_assert(sizeof(Simulation) == 2336, "Simulation changed");
 #endif
 
 namespace {
+
+// A contact set's history and output columns are stored as the rows they hold (ShearHistory,
+// ContactOutput), each row's numbers together: the layout of the checkpoints written before
+// the columns, which therefore still restore.
+template <class Row, class Columns> std::vector<Row> rowsOf(const Columns& columns) {
+    std::vector<Row> rows(columns.size());
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        rows[k] = columns[k];
+    return rows;
+}
+template <class Row, class Columns>
+void fillColumns(Columns& columns, const std::vector<Row>& rows) {
+    columns.assignEmpty(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        columns.set(k, rows[k]);
+}
 
 // The two directions of a field list: Saving writes each field, Restoring reads it back.
 struct Saving {
     CheckpointSectionWriter& out;
     template <class T> void operator()(const T& value) { out.write(value); }
+    void operator()(const HistoryColumns& columns) { out.write(rowsOf<ShearHistory>(columns)); }
+    void operator()(const OutputColumns& columns) { out.write(rowsOf<ContactOutput>(columns)); }
     /// The length of a list whose items follow, field by field.
     template <class T> void items(const std::vector<T>& list, std::size_t /*itemBytes*/) {
         out.write(std::uint64_t(list.size()));
@@ -59,6 +77,13 @@ struct Saving {
 struct Restoring {
     CheckpointSectionReader& in;
     template <class T> void operator()(T& value) { in.read(value); }
+    void operator()(HistoryColumns& columns) { readColumns<ShearHistory>(columns); }
+    void operator()(OutputColumns& columns) { readColumns<ContactOutput>(columns); }
+    template <class Row, class Columns> void readColumns(Columns& columns) {
+        std::vector<Row> rows;
+        in.read(rows);
+        fillColumns(columns, rows);
+    }
     /// itemBytes: the fewest bytes an item takes in the file, to refuse a count the rest of
     /// the section cannot hold before allocating.
     template <class T> void items(std::vector<T>& list, std::size_t itemBytes) {
@@ -229,6 +254,8 @@ struct SameLength {
     std::size_t n;
     bool ok = true;
     template <class T> void operator()(const std::vector<T>& v) { ok = ok && v.size() == n; }
+    // Columns restored from rows all have the rows' count.
+    template <class Columns> void operator()(const Columns& c) { ok = ok && c.size() == n; }
 };
 
 /// Whether `counts` are all >= 0 and add up to `total`.

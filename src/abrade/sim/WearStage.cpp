@@ -19,7 +19,7 @@ void Simulation::consumeFrictionalWork(std::span<Real> perSphere) {
     }
     ContactSet& contacts = m_sphereContacts;
     for (std::size_t k = 0; k < contacts.size(); ++k) {
-        Real& work = contacts.history[k].frictionalWork;
+        Real& work = contacts.history.frictionalWork[k];
         if (work == 0) continue;
         perSphere[std::size_t(contacts.first[k])] += 0.5 * work;
         perSphere[std::size_t(contacts.second[k])] += 0.5 * work;

@@ -10,10 +10,9 @@ namespace contact_set_test {
 TEST(ContactSet, RebuildCarriesTheHistoryOfKeptPairsAndStartsNewOnesEmpty) {
     ContactSet set;
     set.rebuild({pairKey(0, 1), pairKey(0, 5), pairKey(2, 3)});
-    set.history[0].shearForce = Vec3(1, 2, 3);
-    set.history[0].slidingDistance = 4;
-    set.history[2].frictionalWork = 7;
-    set.output[2].overlap = 1e-5;
+    set.history.set(0, ShearHistory{Vec3(1, 2, 3), 4, 0});
+    set.history.set(2, ShearHistory{Vec3::Zero(), 0, 7});
+    set.output.set(2, ContactOutput{0, 0, 1e-5});
     set.rebuild({pairKey(0, 1), pairKey(1, 2), pairKey(2, 3), pairKey(4, 9)});
     ASSERT_EQ(set.size(), 4u);
     EXPECT_EQ(set.history[0].shearForce, Vec3(1, 2, 3));
