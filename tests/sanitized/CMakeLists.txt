@@ -83,6 +83,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/contact/SphereMeshContactsFlatTest.cpp
   ${ABRADE_UNIT}/contact/SphereMeshContactsShapeTest.cpp
   ${ABRADE_UNIT}/contact/TriangleGridTest.cpp
+  ${ABRADE_UNIT}/core/RowsToLanesTest.cpp
   ${ABRADE_UNIT}/core/SeededRandomTest.cpp
   ${ABRADE_UNIT}/io/AtomicFileTest.cpp
   ${ABRADE_UNIT}/io/Base64Test.cpp

@@ -3,6 +3,7 @@
 /// walls (see contact/ForcePartitions.hpp).
 
 #include "abrade/core/ParallelFor.hpp"
+#include "abrade/core/RowsToLanes.hpp"
 #include "abrade/sim/Simulation.hpp"
 
 #include <bit>
@@ -65,9 +66,35 @@ struct PairArrays : LawArrays {
     const PairParams* uniformPair;
 };
 
+// What the law reads of one sphere of each pair of a block, a lane per pair: x y z r, v, ω.
+struct LaneSpheres {
+    alignas(64) Real x[kBlock], y[kBlock], z[kBlock], r[kBlock];
+    alignas(64) Real vx[kBlock], vy[kBlock], vz[kBlock];
+    alignas(64) Real wx[kBlock], wy[kBlock], wz[kBlock];
+};
+
+// Lanes [lane, lane + 8) of `lanes` from spheres ids[0 .. 8): x y z r from the geometry G (4
+// numbers a sphere), v and ω from the motion M (6), a row per sphere turned into lanes. Read
+// through the index inside the law's vectorised loop instead, each number is loaded and inserted
+// into its vector on its own: B1d runs 9–11% faster staged (docs/performance.md, session 32).
+inline void stageSpheres(const Real* G, const Real* M, const std::int32_t (&ids)[8], int lane,
+                         LaneSpheres& lanes) {
+    Row4 geometry[8], velocity[8];
+    Row2 spin[8];
+    for (int j = 0; j < 8; ++j) {
+        geometry[j] = loadRow<Row4>(G + 4 * std::int64_t(ids[j]));
+        // v and the first component of ω, then the other two of ω.
+        velocity[j] = loadRow<Row4>(M + 6 * std::int64_t(ids[j]));
+        spin[j] = loadRow<Row2>(M + 6 * std::int64_t(ids[j]) + 4);
+    }
+    rowsToLanes(geometry, lanes.x + lane, lanes.y + lane, lanes.z + lane, lanes.r + lane);
+    rowsToLanes(velocity, lanes.vx + lane, lanes.vy + lane, lanes.vz + lane, lanes.wx + lane);
+    rowsToLanes(spin, lanes.wy + lane, lanes.wz + lane);
+}
+
 // One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
-// the block-local arrays the law stages its pair constants in, so that its vectorised loop reads
-// and writes only contiguous lanes and gathered sphere data. One struct, so that their
+// the block-local arrays the law stages its spheres and pair constants in, so that its vectorised
+// loop reads and writes only contiguous lanes. One struct, so that their
 // placement relative to each other is this one and not whatever the compiler's stack layout makes
 // of the rest of the translation unit: B1d has run 20% slower with the same code and another
 // placement of separate arrays (docs/performance.md).
@@ -79,6 +106,7 @@ struct PairBlock {
     // when shorter, must not read indeterminate values beyond its count.
     alignas(64) Real touching[kBlock] = {};
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
+    LaneSpheres a, b; // the pairs' first and second spheres
 };
 
 // The law over pairs [start, start + count): plain numbers throughout (no Eigen) and
@@ -95,7 +123,19 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     const PairParams* __restrict pairTable = arrays.pairTable;
     const std::int32_t nMaterials = arrays.nMaterials;
     const Real dt = arrays.dt;
-    // Pair constants are staged in the block's arrays first.
+    // Spheres and pair constants are staged in the block's arrays first. The lanes of the last
+    // eight past `count` repeat the block's first pair; the law does not read them.
+    for (int lane = 0; lane < count; lane += 8) {
+        std::int32_t idsA[8], idsB[8];
+        for (int j = 0; j < 8; ++j) {
+            const std::int64_t k = start + (lane + j < count ? lane + j : 0);
+            idsA[j] = first[k], idsB[j] = second[k];
+        }
+        stageSpheres(G, M, idsA, lane, block.a);
+        stageSpheres(G, M, idsB, lane, block.b);
+    }
+    const LaneSpheres& A = block.a;
+    const LaneSpheres& B = block.b;
     Real* __restrict eStar = block.eStar;
     Real* __restrict gStar = block.gStar;
     Real* __restrict friction = block.friction;
@@ -110,12 +150,8 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
 #pragma omp simd
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
-        // ga/gb index x y z r of the two spheres, ma/mb their v and ω.
-        const std::int64_t ga = 4 * std::int64_t(first[k]), gb = 4 * std::int64_t(second[k]);
-        const std::int64_t ma = 6 * std::int64_t(first[k]), mb = 6 * std::int64_t(second[k]);
-        const Real ra = G[ga + 3], rb = G[gb + 3];
-        const Real dx = G[gb + 0] - G[ga + 0], dy = G[gb + 1] - G[ga + 1],
-                   dz = G[gb + 2] - G[ga + 2];
+        const Real ra = A.r[i], rb = B.r[i];
+        const Real dx = B.x[i] - A.x[i], dy = B.y[i] - A.y[i], dz = B.z[i] - A.z[i];
         const Real reach = ra + rb;
         const Real dist = std::sqrt(dx * dx + dy * dy + dz * dz);
         const bool touches = dist < reach;
@@ -125,13 +161,13 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         const Real armA = ra - 0.5 * overlap, armB = rb - 0.5 * overlap;
         // Material-point velocities at p = x_a + armA·n = x_b − armB·n:
         // v_b − armB ω_b × n − (v_a + armA ω_a × n), one cross product.
-        const Real wax = M[ma + 3], way = M[ma + 4], waz = M[ma + 5];
-        const Real wbx = M[mb + 3], wby = M[mb + 4], wbz = M[mb + 5];
+        const Real wax = A.wx[i], way = A.wy[i], waz = A.wz[i];
+        const Real wbx = B.wx[i], wby = B.wy[i], wbz = B.wz[i];
         const Real wx = armB * wbx + armA * wax, wy = armB * wby + armA * way,
                    wz = armB * wbz + armA * waz;
-        const Real rx = M[mb + 0] - M[ma + 0] - (wy * nz - wz * ny);
-        const Real ry = M[mb + 1] - M[ma + 1] - (wz * nx - wx * nz);
-        const Real rz = M[mb + 2] - M[ma + 2] - (wx * ny - wy * nx);
+        const Real rx = B.vx[i] - A.vx[i] - (wy * nz - wz * ny);
+        const Real ry = B.vy[i] - A.vy[i] - (wz * nx - wx * nz);
+        const Real rz = B.vz[i] - A.vz[i] - (wx * ny - wy * nx);
         const Real rn = rx * nx + ry * ny + rz * nz;
         const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt, duz = (rz - rn * nz) * dt;
         const Real twist = 0.5 * dt * (nx * (wax + wbx) + ny * (way + wby) + nz * (waz + wbz));

@@ -9,6 +9,7 @@
 
 #include "unit/lab/SmallSample.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
