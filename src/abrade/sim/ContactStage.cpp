@@ -77,8 +77,8 @@ struct LaneSpheres {
 // numbers a sphere), v and ω from the motion M (6), a row per sphere turned into lanes. Read
 // through the index inside the law's vectorised loop instead, each number is loaded and inserted
 // into its vector on its own: B1d runs 9–11% faster staged (docs/performance.md, session 32).
-inline void stageSpheres(const Real* G, const Real* M, const std::int32_t (&ids)[8], int lane,
-                         LaneSpheres& lanes) {
+inline void stageEightSpheres(const Real* G, const Real* M, const std::int32_t (&ids)[8], int lane,
+                              LaneSpheres& lanes) {
     Row4 geometry[8], velocity[8];
     Row2 spin[8];
     for (int j = 0; j < 8; ++j) {
@@ -90,6 +90,18 @@ inline void stageSpheres(const Real* G, const Real* M, const std::int32_t (&ids)
     rowsToLanes(geometry, lanes.x + lane, lanes.y + lane, lanes.z + lane, lanes.r + lane);
     rowsToLanes(velocity, lanes.vx + lane, lanes.vy + lane, lanes.vz + lane, lanes.wx + lane);
     rowsToLanes(spin, lanes.wy + lane, lanes.wz + lane);
+}
+
+// Lanes [0, count) of `lanes` from the spheres ids[start + i], eight at a time. The lanes of the
+// last eight past `count` repeat the first sphere; the laws do not read them.
+inline void stageSpheres(const Real* G, const Real* M, const std::int32_t* ids, std::int64_t start,
+                         int count, LaneSpheres& lanes) {
+    for (int lane = 0; lane < count; lane += 8) {
+        std::int32_t eight[8];
+        for (int j = 0; j < 8; ++j)
+            eight[j] = ids[start + (lane + j < count ? lane + j : 0)];
+        stageEightSpheres(G, M, eight, lane, lanes);
+    }
 }
 
 // One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
@@ -123,17 +135,9 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
     const PairParams* __restrict pairTable = arrays.pairTable;
     const std::int32_t nMaterials = arrays.nMaterials;
     const Real dt = arrays.dt;
-    // Spheres and pair constants are staged in the block's arrays first. The lanes of the last
-    // eight past `count` repeat the block's first pair; the law does not read them.
-    for (int lane = 0; lane < count; lane += 8) {
-        std::int32_t idsA[8], idsB[8];
-        for (int j = 0; j < 8; ++j) {
-            const std::int64_t k = start + (lane + j < count ? lane + j : 0);
-            idsA[j] = first[k], idsB[j] = second[k];
-        }
-        stageSpheres(G, M, idsA, lane, block.a);
-        stageSpheres(G, M, idsB, lane, block.b);
-    }
+    // Spheres and pair constants are staged in the block's arrays first.
+    stageSpheres(G, M, first, start, count, block.a);
+    stageSpheres(G, M, second, start, count, block.b);
     const LaneSpheres& A = block.a;
     const LaneSpheres& B = block.b;
     Real* __restrict eStar = block.eStar;
@@ -225,6 +229,7 @@ struct PlaneBlock {
     alignas(64) Real point[3][kBlock], normal[3][kBlock], velocity[3][kBlock];
     alignas(64) Real eStar[kBlock], gStar[kBlock], friction[kBlock];
     alignas(64) Real load[6][kBlock];
+    LaneSpheres sphere;
 };
 
 // The law over sphere–plane contacts [start, start + count), the plane as body A and the sphere
@@ -239,6 +244,8 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
     const Real* __restrict M = arrays.motion;
     const Real dt = arrays.dt;
     auto& load = block.load;
+    stageSpheres(G, M, sphere, start, count, block.sphere);
+    const LaneSpheres& S = block.sphere;
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
         const std::int32_t w = arrays.plane[k];
@@ -254,19 +261,18 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
 #pragma omp simd
     for (int i = 0; i < count; ++i) {
         const std::int64_t k = start + i;
-        const std::int64_t g = 4 * std::int64_t(sphere[k]), m = 6 * std::int64_t(sphere[k]);
-        const Real radius = G[g + 3];
+        const Real radius = S.r[i];
         const Real nx = block.normal[0][i], ny = block.normal[1][i], nz = block.normal[2][i];
-        const Real ox = G[g + 0] - block.point[0][i], oy = G[g + 1] - block.point[1][i],
-                   oz = G[g + 2] - block.point[2][i];
+        const Real ox = S.x[i] - block.point[0][i], oy = S.y[i] - block.point[1][i],
+                   oz = S.z[i] - block.point[2][i];
         const Real depth = radius - (nx * ox + ny * oy + nz * oz);
         const bool touches = depth > 0;
         const Real overlap = touches ? depth : Real(0);
         const Real arm = radius - 0.5 * overlap;
         Real dux, duy, duz, twist;
-        law::wallIncrement(nx, ny, nz, arm, M[m + 0], M[m + 1], M[m + 2], M[m + 3], M[m + 4],
-                           M[m + 5], block.velocity[0][i], block.velocity[1][i],
-                           block.velocity[2][i], dt, dux, duy, duz, twist);
+        law::wallIncrement(nx, ny, nz, arm, S.vx[i], S.vy[i], S.vz[i], S.wx[i], S.wy[i], S.wz[i],
+                           block.velocity[0][i], block.velocity[1][i], block.velocity[2][i], dt,
+                           dux, duy, duz, twist);
         Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
         const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
         Real slide = wasSlide, work = wasWork;
