@@ -50,10 +50,10 @@ public:
     std::int32_t firstPair(std::int32_t p) const { return m_firstPair[p]; }
     std::int32_t endPair(std::int32_t p) const { return m_firstPair[p + 1]; }
 
-    /// The zeroed buffer of partition p; pair k writes to its slots pairSlots(k).
+    /// The zeroed buffer of partition p; pair k writes to its slots pairSlots()[k].
     Accumulator* clearedBuffer(std::int32_t p);
-    /// Slots of the two spheres of pair k in its partition's buffer.
-    const std::array<std::int32_t, 2>& pairSlots(std::int64_t k) const { return m_pairSlots[k]; }
+    /// Slots of the two spheres of each pair in its partition's buffer, by pair index.
+    std::span<const std::array<std::int32_t, 2>> pairSlots() const { return m_pairSlots; }
 
     /// Sum, in partition order, of what the partitions touching `sphere` gathered. Inline:
     /// the force reduction calls it for every contact member at every step.

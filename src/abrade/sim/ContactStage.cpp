@@ -338,6 +338,9 @@ void Simulation::computeContactForces() {
         // order), instead of a store and a load per pair that each wait on the one before.
         std::int32_t slotA = -1;
         Accumulator accA;
+        // Read once: the buffer's stores could alias the partitions' arrays, so the compiler
+        // would otherwise reload their address for every pair.
+        const std::array<std::int32_t, 2>* __restrict pairSlots = m_partitions.pairSlots().data();
         // Blocks of pairs: the law runs branch-free over a block (a loop the compiler
         // vectorises), then the forces of the touching pairs are scattered in order.
         for (std::int64_t start = m_partitions.firstPair(p); start < end; start += kBlock) {
@@ -355,7 +358,7 @@ void Simulation::computeContactForces() {
                 const int i = std::countr_zero(lanes);
                 const Vec3 f(block.fx[i], block.fy[i], block.fz[i]);
                 const Vec3 nf(block.tx[i], block.ty[i], block.tz[i]);
-                const std::array<std::int32_t, 2>& slots = m_partitions.pairSlots(start + i);
+                const std::array<std::int32_t, 2>& slots = pairSlots[start + i];
                 if (slots[0] != slotA) {
                     if (slotA >= 0) buffer[slotA] = accA;
                     slotA = slots[0];

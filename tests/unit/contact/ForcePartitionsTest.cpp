@@ -76,7 +76,8 @@ TEST(ForcePartitions, GathersEverySpheresPairForcesWhereverThePartitionsCut) {
         alone.build(keys, std::size_t(spheres), 1);
         ASSERT_EQ(partitions.count(), alone.count());
         for (std::int32_t k = 0; k < n; ++k)
-            ASSERT_EQ(partitions.pairSlots(k), alone.pairSlots(k)) << "pair " << k;
+            ASSERT_EQ(partitions.pairSlots()[std::size_t(k)], alone.pairSlots()[std::size_t(k)])
+                << "pair " << k;
         // Pair k pushes its first sphere by −f_k and its second by +f_k (f_k = (k, 1, −k)),
         // with torques of 2 f_k on both; the expected sums are summed here directly.
         std::vector<Vec3> force(std::size_t(spheres), Vec3::Zero());
@@ -84,10 +85,11 @@ TEST(ForcePartitions, GathersEverySpheresPairForcesWhereverThePartitionsCut) {
             ForcePartitions::Accumulator* buffer = partitions.clearedBuffer(p);
             for (std::int32_t k = partitions.firstPair(p); k < partitions.endPair(p); ++k) {
                 const Vec3 f(k, 1, -k);
-                buffer[partitions.pairSlots(k)[0]].force -= f;
-                buffer[partitions.pairSlots(k)[0]].torque += 2 * f;
-                buffer[partitions.pairSlots(k)[1]].force += f;
-                buffer[partitions.pairSlots(k)[1]].torque += 2 * f;
+                const auto& [first, second] = partitions.pairSlots()[std::size_t(k)];
+                buffer[first].force -= f;
+                buffer[first].torque += 2 * f;
+                buffer[second].force += f;
+                buffer[second].torque += 2 * f;
                 force[std::size_t(keyFirst(keys[std::size_t(k)]))] -= f;
                 force[std::size_t(keySecond(keys[std::size_t(k)]))] += f;
             }
