@@ -15,11 +15,11 @@ using Row2 = Real __attribute__((vector_size(2 * sizeof(Real))));
 using Row4 = Real __attribute__((vector_size(4 * sizeof(Real))));
 using Lanes8 = Real __attribute__((vector_size(8 * sizeof(Real))));
 
-/// The numbers p[0 .. size) as a vector (no alignment needed).
-template <class Row> inline Row loadRow(const Real* p) {
-    Row row;
+/// The numbers p[0 .. size of row) into `row` (no alignment needed). An out parameter, not a
+/// return value: a vector returned by value changes the calling convention between builds with
+/// and without AVX, which compilers warn of (-Wpsabi) in the builds without.
+template <class Row> inline void loadRow(const Real* p, Row& row) {
     std::memcpy(&row, p, sizeof row);
-    return row;
 }
 
 /// Rows of 4 numbers as 4 vectors of 8 lanes: lanes[c][j] = rows[j][c], stored at out0..out3

@@ -82,10 +82,10 @@ inline void stageEightSpheres(const Real* G, const Real* M, const std::int32_t (
     Row4 geometry[8], velocity[8];
     Row2 spin[8];
     for (int j = 0; j < 8; ++j) {
-        geometry[j] = loadRow<Row4>(G + 4 * std::int64_t(ids[j]));
+        loadRow(G + 4 * std::int64_t(ids[j]), geometry[j]);
         // v and the first component of ω, then the other two of ω.
-        velocity[j] = loadRow<Row4>(M + 6 * std::int64_t(ids[j]));
-        spin[j] = loadRow<Row2>(M + 6 * std::int64_t(ids[j]) + 4);
+        loadRow(M + 6 * std::int64_t(ids[j]), velocity[j]);
+        loadRow(M + 6 * std::int64_t(ids[j]) + 4, spin[j]);
     }
     rowsToLanes(geometry, lanes.x + lane, lanes.y + lane, lanes.z + lane, lanes.r + lane);
     rowsToLanes(velocity, lanes.vx + lane, lanes.vy + lane, lanes.vz + lane, lanes.wx + lane);
@@ -106,10 +106,10 @@ inline void stageSpheres(const Real* G, const Real* M, const std::int32_t* ids, 
 
 // One block of pairs: what the law hands to the scatter (force on B, n × F and the two arms), and
 // the block-local arrays the law stages its spheres and pair constants in, so that its vectorised
-// loop reads and writes only contiguous lanes. One struct, so that their
-// placement relative to each other is this one and not whatever the compiler's stack layout makes
-// of the rest of the translation unit: B1d has run 20% slower with the same code and another
-// placement of separate arrays (docs/performance.md).
+// loop reads and writes only contiguous lanes. One struct, so that their placement relative to
+// each other is this one and not whatever the compiler's stack layout makes of the rest of the
+// translation unit: B1d has run 20% slower with the same code and another placement of separate
+// arrays (docs/performance.md).
 struct PairBlock {
     alignas(64) Real fx[kBlock], fy[kBlock], fz[kBlock];
     alignas(64) Real tx[kBlock], ty[kBlock], tz[kBlock];

@@ -19,7 +19,7 @@ TEST(RowsToLanes, RowsOfFourBecomeFourVectorsOfEightLanes) {
     for (int j = 0; j < 8; ++j) {
         for (int c = 0; c < 4; ++c)
             records[j][c] = number(j, c);
-        rows[j] = loadRow<Row4>(records[j]);
+        loadRow(records[j], rows[j]);
     }
     alignas(64) Real lanes[4][8] = {};
     rowsToLanes(rows, lanes[0], lanes[1], lanes[2], lanes[3]);
@@ -34,7 +34,7 @@ TEST(RowsToLanes, RowsOfTwoBecomeTwoVectorsOfEightLanes) {
     for (int j = 0; j < 8; ++j) {
         for (int c = 0; c < 2; ++c)
             records[j][c] = number(j, c);
-        rows[j] = loadRow<Row2>(records[j]);
+        loadRow(records[j], rows[j]);
     }
     alignas(64) Real lanes[2][8] = {};
     rowsToLanes(rows, lanes[0], lanes[1]);
@@ -47,7 +47,8 @@ TEST(RowsToLanes, RowsOfTwoBecomeTwoVectorsOfEightLanes) {
 // rows of the motion store do not start on a vector's alignment.
 TEST(RowsToLanes, ARowIsReadFromAnUnalignedAddress) {
     alignas(64) Real numbers[8] = {1, 2, 3, 4, 5, 6, 7, 8};
-    const Row4 row = loadRow<Row4>(numbers + 1);
+    Row4 row;
+    loadRow(numbers + 1, row);
     for (int c = 0; c < 4; ++c)
         EXPECT_EQ(row[c], numbers[1 + c]);
 }
