@@ -70,7 +70,6 @@ ForcePartitions::Accumulator* ForcePartitions::clearedBuffer(std::int32_t p) {
     Accumulator* begin = m_storage.data() + m_bufferStart[p];
     // As plain numbers (an Accumulator is six, no padding): a store of each Vec3's two lanes and
     // one took 2% of B1d 1000; this is one memset.
-    static_assert(sizeof(Accumulator) == 6 * sizeof(Real));
     std::fill_n(reinterpret_cast<Real*>(begin),
                 6 * std::size_t(m_bufferStart[p + 1] - m_bufferStart[p]), Real(0));
     return begin;

@@ -26,6 +26,8 @@ public:
         Vec3 force = Vec3::Zero();
         Vec3 torque = Vec3::Zero();
     };
+    // Cleared (clearedBuffer) and checkpointed as six plain numbers, with no padding.
+    static_assert(sizeof(Accumulator) == 6 * sizeof(Real), "an Accumulator is six numbers");
 
     /// Number of partitions for a list of nPairs, which are then cut as evenly as the count
     /// allows (sizes differ by one pair at most). Partitions hold at most 2048 pairs, which

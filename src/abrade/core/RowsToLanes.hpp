@@ -22,6 +22,11 @@ template <class Row> inline void loadRow(const Real* p, Row& row) {
     std::memcpy(&row, p, sizeof row);
 }
 
+/// The 8 lanes stored at p[0 .. 8) (no alignment needed).
+inline void storeLanes(const Lanes8& lanes, Real* p) {
+    std::memcpy(p, &lanes, sizeof lanes);
+}
+
 /// Rows of 4 numbers as 4 vectors of 8 lanes: lanes[c][j] = rows[j][c], stored at out0..out3
 /// (8 numbers each).
 inline void rowsToLanes(const Row4 (&rows)[8], Real* out0, Real* out1, Real* out2, Real* out3) {
@@ -40,10 +45,10 @@ inline void rowsToLanes(const Row4 (&rows)[8], Real* out0, Real* out1, Real* out
     const Lanes8 c = __builtin_shufflevector(u0, u2, 2, 3, 10, 11, 6, 7, 14, 15);
     const Lanes8 b = __builtin_shufflevector(u1, u3, 0, 1, 8, 9, 4, 5, 12, 13);
     const Lanes8 d = __builtin_shufflevector(u1, u3, 2, 3, 10, 11, 6, 7, 14, 15);
-    std::memcpy(out0, &a, sizeof a);
-    std::memcpy(out1, &b, sizeof b);
-    std::memcpy(out2, &c, sizeof c);
-    std::memcpy(out3, &d, sizeof d);
+    storeLanes(a, out0);
+    storeLanes(b, out1);
+    storeLanes(c, out2);
+    storeLanes(d, out3);
 }
 
 /// Rows of 2 numbers as 2 vectors of 8 lanes, stored at out0 and out1.
@@ -57,8 +62,8 @@ inline void rowsToLanes(const Row2 (&rows)[8], Real* out0, Real* out1) {
     const Lanes8 q1 = __builtin_shufflevector(p2, p3, 0, 1, 2, 3, 4, 5, 6, 7);
     const Lanes8 a = __builtin_shufflevector(q0, q1, 0, 2, 4, 6, 8, 10, 12, 14);
     const Lanes8 b = __builtin_shufflevector(q0, q1, 1, 3, 5, 7, 9, 11, 13, 15);
-    std::memcpy(out0, &a, sizeof a);
-    std::memcpy(out1, &b, sizeof b);
+    storeLanes(a, out0);
+    storeLanes(b, out1);
 }
 
 } // namespace abrade

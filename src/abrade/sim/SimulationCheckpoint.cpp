@@ -19,7 +19,6 @@ template <> inline constexpr bool kCheckpointBytes<SphereGeometry> = true;
 template <> inline constexpr bool kCheckpointBytes<SphereMotion> = true;
 template <> inline constexpr bool kCheckpointBytes<ShearHistory> = true;
 template <> inline constexpr bool kCheckpointBytes<ForcePartitions::Accumulator> = true;
-static_assert(sizeof(ForcePartitions::Accumulator) == 6 * sizeof(Real));
 
 // Tripwires for an incomplete checkpoint: a member added to one of these types changes its
 // size. Add the member to the field lists below (or say there why it is derived), extend
@@ -255,7 +254,8 @@ struct SameLength {
     bool ok = true;
     template <class T> void operator()(const std::vector<T>& v) { ok = ok && v.size() == n; }
     // Columns restored from rows all have the rows' count.
-    template <class Columns> void operator()(const Columns& c) { ok = ok && c.size() == n; }
+    void operator()(const HistoryColumns& c) { ok = ok && c.size() == n; }
+    void operator()(const OutputColumns& c) { ok = ok && c.size() == n; }
 };
 
 /// Whether `counts` are all >= 0 and add up to `total`.

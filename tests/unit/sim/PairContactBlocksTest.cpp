@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -87,15 +88,30 @@ TEST(PairContactBlocks, EverySphereCarriesTheHertzForcesOfItsTouchingPairs) {
         }
 }
 
-// Pairs of spheres apart from each other, in every direction, each sphere with its own velocity
-// and spin: one step from no history gives each pair the force and torques of physics.md §1,
-// computed here with vectors: F_n = 4/3 E* √(R* δ) δ along n (A to B), the spring −k_s Δu with
-// k_s = 8 G* √(R* δ) and Δu the tangential part of the contact point's relative velocity times
-// Δt, capped at μ F_n; the torque on each sphere is its arm (r − δ/2 along ±n) × its force. The
-// lanes that carry a sphere's coordinates, velocity and spin into the law are checked in every
-// direction: a swapped component moves a force out of its tolerance.
-TEST(PairContactBlocks, PairsMovingInEveryDirectionCarryTheMindlinForcesAndTorquesOfAStep) {
+// Spring f turned with the contact (physics.md §1): its part in the plane normal to n, turned
+// about n by atan(twist) (the contact's rotation over the step, twist = ½ Δt n·(ω_a + ω_b)),
+// keeping |f|; written here with Eigen's rotation, apart from law::rotateShear.
+Vec3 turnedSpring(const Vec3& f, const Vec3& n, Real twist) {
+    const Vec3 inPlane = f - f.dot(n) * n;
+    if (!(inPlane.squaredNorm() > 0)) return Vec3::Zero();
+    const Vec3 turned = Eigen::AngleAxis<Real>(std::atan(twist), n) * inPlane;
+    return turned * (f.norm() / turned.norm());
+}
+
+// Pairs of spheres apart from each other, in every direction, each sphere moved at its own
+// velocity and spin (prescribed): over steps in which pairs come into contact, slide, stick and
+// part, each pair's force, torques, spring, ΣS, ΣW, F_n and S are those of physics.md §1,
+// computed here with vectors: F_n = 4/3 E* √(R* δ) δ along n (A to B); the spring carried from
+// the step before, turned with the contact, less k_s Δu with k_s = 8 G* √(R* δ) and Δu the
+// tangential part of the contact point's relative velocity times Δt, capped at μ F_n, the cap's
+// cut S = (|F_s,trial| − μF_n)/k_s added to ΣS and μF_n S to ΣW; a pair that parts loses its
+// spring and keeps ΣS and ΣW. The torque on each sphere is its arm (r − δ/2 along ±n) × its
+// force. So the lanes that carry a sphere's coordinates, velocity and spin into the law, and the
+// history columns it reads and writes, are checked in every direction: a swapped component moves
+// a figure out of its tolerance.
+TEST(PairContactBlocks, PairsMovingInEveryDirectionCarryTheMindlinForcesAndSpringsOverSteps) {
     constexpr int kPairs = 150; // one partition of 150 pairs: blocks of 64, 64 and 22
+    constexpr int kSteps = 6;
     constexpr Real kStep = 1e-7;
     for (const bool twoMaterials : {false, true}) {
         SCOPED_TRACE(twoMaterials ? "two materials" : "one material");
@@ -108,83 +124,106 @@ TEST(PairContactBlocks, PairsMovingInEveryDirectionCarryTheMindlinForcesAndTorqu
                          soft = twoMaterials ? sim.addMaterial(kSoft) : granite;
         const Material& second = twoMaterials ? kSoft : kGranite;
         SeededRandom random(20261225);
-        struct Pair {
-            Vec3 normal;
-            Real overlap, ra, rb;
-        };
-        std::vector<Pair> pairs;
+        std::vector<Real> radius;
         for (int p = 0; p < kPairs; ++p) {
             // 5 cm apart on a line: no sphere reaches another pair's.
             const Vec3 centre(0.05 * p, 0, 0);
-            Pair pair{random.unitVector(), random.uniform(-2e-6, 8e-6), random.uniform(4e-3, 6e-3),
-                      random.uniform(4e-3, 6e-3)};
-            const Vec3 other = centre + (pair.ra + pair.rb - pair.overlap) * pair.normal;
-            for (const auto& [at, radius, material] :
-                 {std::tuple{centre, pair.ra, granite}, std::tuple{other, pair.rb, soft}}) {
-                const Vec3 velocity = random.uniform(0, 10) * random.unitVector();
-                const Vec3 spin = random.uniform(0, 2000) * random.unitVector();
-                BodyDescription d;
-                d.members = {Sphere{Vec3::Zero(), radius}};
-                d.mass = 1e-3, d.principalInertia = Vec3::Constant(1e-8);
-                d.position = at, d.velocity = velocity, d.angularVelocity = spin;
-                d.material = material;
-                sim.addBody(d);
+            const Vec3 normal = random.unitVector();
+            const Real overlap = random.uniform(-2e-6, 8e-6);
+            const Real ra = random.uniform(4e-3, 6e-3), rb = random.uniform(4e-3, 6e-3);
+            const Vec3 other = centre + (ra + rb - overlap) * normal;
+            for (const auto& [at, r, material] :
+                 {std::tuple{centre, ra, granite}, std::tuple{other, rb, soft}}) {
+                const BodyId body = sim.addSphere(at, r, material);
+                sim.setMotion(body, Motion::Prescribed, random.uniform(0, 10) * random.unitVector(),
+                              random.uniform(0, 2000) * random.unitVector());
+                radius.push_back(r);
             }
-            pairs.push_back(pair);
         }
-        const std::vector<Vec3> velocity(sim.bodies().velocity.begin(),
-                                         sim.bodies().velocity.end());
-        const std::vector<Vec3> spin(sim.bodies().angularVelocity.begin(),
-                                     sim.bodies().angularVelocity.end());
-        const std::vector<Vec3> position(sim.bodies().position.begin(),
-                                         sim.bodies().position.end());
-        sim.step();
-        ASSERT_EQ(sim.sphereContacts().size(), std::size_t(kPairs));
         const Real eStar = 1 / (compliance(kGranite) + compliance(second));
         const Real gStar = 1 / ((2 - kGranite.poisson) / kGranite.shearModulus +
                                 (2 - second.poisson) / second.shearModulus);
         const Real friction = std::min(kGranite.friction, second.friction);
-        int touching = 0, sliding = 0;
-        for (int p = 0; p < kPairs; ++p) {
-            const int a = 2 * p, b = a + 1;
-            const Pair& pair = pairs[std::size_t(p)];
-            const Vec3 d = position[b] - position[a];
-            const Real overlap = pair.ra + pair.rb - d.norm();
-            Vec3 force = Vec3::Zero(), torqueA = Vec3::Zero(), torqueB = Vec3::Zero();
-            if (overlap > 0) {
-                ++touching;
-                const Vec3 n = d.normalized();
-                const Real armA = pair.ra - 0.5 * overlap, armB = pair.rb - 0.5 * overlap;
-                const Real contact = std::sqrt(pair.ra * pair.rb / (pair.ra + pair.rb) * overlap);
-                const Real normal = 4.0 / 3.0 * eStar * contact * overlap;
-                const Vec3 relative = velocity[b] + spin[b].cross(-armB * n) -
-                                      (velocity[a] + spin[a].cross(armA * n));
-                const Vec3 du = (relative - relative.dot(n) * n) * kStep;
-                Vec3 shear = -8 * gStar * contact * du;
-                if (shear.norm() > friction * normal) {
-                    ++sliding;
-                    shear *= friction * normal / shear.norm();
-                }
-                force = normal * n + shear;
-                torqueA = (armA * n).cross(-force);
-                torqueB = (-armB * n).cross(force);
-            }
-            const Real scale = force.norm() + 1e-6;
-            const Real arm = pair.ra + pair.rb;
+        struct History {
+            Vec3 spring = Vec3::Zero();
+            Real slide = 0, work = 0;
+        };
+        std::vector<History> expected(kPairs);
+        int touching = 0, sliding = 0, sticking = 0, parted = 0;
+        for (int step = 0; step < kSteps; ++step) {
+            // The law reads the positions and velocities the step starts from.
             const BodyStore& bodies = sim.bodies();
-            EXPECT_LT((bodies.contactForce[a] + force).norm(), 1e-9 * scale) << "pair " << p;
-            EXPECT_LT((bodies.contactForce[b] - force).norm(), 1e-9 * scale) << "pair " << p;
-            EXPECT_LT((bodies.contactTorque[a] - torqueA).norm(), 1e-9 * scale * arm)
-                << "pair " << p;
-            EXPECT_LT((bodies.contactTorque[b] - torqueB).norm(), 1e-9 * scale * arm)
-                << "pair " << p;
+            const std::vector<Vec3> position(bodies.position.begin(), bodies.position.end());
+            const std::vector<Vec3> velocity(bodies.velocity.begin(), bodies.velocity.end());
+            const std::vector<Vec3> spin(bodies.angularVelocity.begin(),
+                                         bodies.angularVelocity.end());
+            sim.step();
+            ASSERT_EQ(sim.sphereContacts().size(), std::size_t(kPairs));
+            for (int p = 0; p < kPairs; ++p) {
+                const int a = 2 * p, b = a + 1;
+                const Real ra = radius[std::size_t(a)], rb = radius[std::size_t(b)];
+                History& h = expected[std::size_t(p)];
+                const Vec3 d = position[b] - position[a];
+                const Real overlap = ra + rb - d.norm();
+                Vec3 force = Vec3::Zero(), torqueA = Vec3::Zero(), torqueB = Vec3::Zero();
+                Real normal = 0, slid = 0;
+                if (overlap > 0) {
+                    ++touching;
+                    const Vec3 n = d.normalized();
+                    const Real armA = ra - 0.5 * overlap, armB = rb - 0.5 * overlap;
+                    const Real contact = std::sqrt(ra * rb / (ra + rb) * overlap);
+                    normal = 4.0 / 3.0 * eStar * contact * overlap;
+                    const Vec3 relative = velocity[b] + spin[b].cross(-armB * n) -
+                                          (velocity[a] + spin[a].cross(armA * n));
+                    const Vec3 du = (relative - relative.dot(n) * n) * kStep;
+                    const Real stiffness = 8 * gStar * contact;
+                    const Real twist = 0.5 * kStep * n.dot(spin[a] + spin[b]);
+                    Vec3 spring = turnedSpring(h.spring, n, twist) - stiffness * du;
+                    const Real limit = friction * normal;
+                    if (spring.norm() > limit) {
+                        ++sliding;
+                        slid = (spring.norm() - limit) / stiffness;
+                        spring *= limit / spring.norm();
+                    } else if (h.spring.squaredNorm() > 0) {
+                        ++sticking;
+                    }
+                    h.spring = spring;
+                    h.slide += slid;
+                    h.work += limit * slid;
+                    force = normal * n + spring;
+                    torqueA = (armA * n).cross(-force);
+                    torqueB = (-armB * n).cross(force);
+                } else if (h.spring.squaredNorm() > 0) {
+                    ++parted;
+                    h.spring = Vec3::Zero();
+                }
+                const std::string where =
+                    "pair " + std::to_string(p) + ", step " + std::to_string(step);
+                const Real scale = force.norm() + 1e-6;
+                const Real arm = ra + rb;
+                EXPECT_LT((bodies.contactForce[a] + force).norm(), 1e-9 * scale) << where;
+                EXPECT_LT((bodies.contactForce[b] - force).norm(), 1e-9 * scale) << where;
+                EXPECT_LT((bodies.contactTorque[a] - torqueA).norm(), 1e-9 * scale * arm) << where;
+                EXPECT_LT((bodies.contactTorque[b] - torqueB).norm(), 1e-9 * scale * arm) << where;
+                const ContactSet& contacts = sim.sphereContacts();
+                const ShearHistory carried = contacts.history[std::size_t(p)];
+                const ContactOutput out = contacts.output[std::size_t(p)];
+                EXPECT_LT((carried.shearForce - h.spring).norm(), 1e-9 * scale) << where;
+                EXPECT_NEAR(carried.slidingDistance, h.slide, 1e-9 * h.slide + 1e-24) << where;
+                EXPECT_NEAR(carried.frictionalWork, h.work, 1e-9 * h.work + 1e-24) << where;
+                EXPECT_NEAR(out.normalForce, normal, 1e-9 * scale) << where;
+                EXPECT_NEAR(out.sliding, slid, 1e-9 * slid + 1e-24) << where;
+            }
         }
-        std::printf("%d touching, %d sliding\n", touching, sliding);
-        // Both sides of the cap and of the touch test, in each block.
-        EXPECT_GT(touching, kPairs * 6 / 10);
-        EXPECT_LT(touching, kPairs * 9 / 10);
-        EXPECT_GT(sliding, 10);
-        EXPECT_LT(sliding, touching - 10);
+        std::printf("over %d steps: %d touching, %d sliding, %d sticking with a carried spring, "
+                    "%d parting with one\n",
+                    kSteps, touching, sliding, sticking, parted);
+        // Both sides of the cap and of the touch test, springs carried and cut.
+        EXPECT_GT(touching, kSteps * kPairs * 5 / 10);
+        EXPECT_LT(touching, kSteps * kPairs * 9 / 10);
+        EXPECT_GT(sliding, 10 * kSteps);
+        EXPECT_GT(sticking, 10 * kSteps);
+        EXPECT_GT(parted, 0);
     }
 }
 

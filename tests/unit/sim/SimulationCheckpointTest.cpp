@@ -24,8 +24,9 @@ const std::vector<std::string> kSections = {"sim.settings", "sim.materials", "si
                                             "sim.bodies",   "sim.spheres",   "sim.planes",
                                             "sim.meshes",   "sim.clock",     "sim.mesh-contacts"};
 
-/// A few spheres and a clump settling on a plane and a mesh patch: every section non-empty.
-std::string savedScene(const fs::path& path) {
+/// A few spheres and a clump settling on a plane and a mesh patch, 50 steps in: every section
+/// non-empty.
+Simulation settledScene() {
     SimulationSettings settings;
     settings.gravity = Vec3(0, 0, -9.81);
     Simulation sim(settings);
@@ -45,6 +46,12 @@ std::string savedScene(const fs::path& path) {
     sim.run(50);
     EXPECT_GT(sim.sphereContacts().size(), 0u);
     EXPECT_GT(sim.meshContacts().contactCount(), 0u);
+    return sim;
+}
+
+/// The bytes of settledScene() saved at `path`.
+std::string savedScene(const fs::path& path) {
+    Simulation sim = settledScene();
     CheckpointWriter writer;
     sim.save(writer);
     writer.write(path);
@@ -71,6 +78,42 @@ TEST(SimulationCheckpoint, WritesTheDocumentedSections) {
     std::sort(expected.begin(), expected.end());
     std::sort(names.begin(), names.end());
     EXPECT_EQ(names, expected);
+}
+
+// In memory a contact set holds its histories and outputs as columns; the file keeps the rows
+// of docs/checkpoint-format.md, as before the columns, so that older checkpoints restore: per
+// set the keys, then per contact F_s (x y z), ΣS and ΣW, then per contact F_n, S and δ. Read
+// here number by number, apart from the code that writes them.
+TEST(SimulationCheckpoint, StoresContactHistoriesAndOutputsAsRows) {
+    const fs::path directory = test::freshTestDirectory("SimCheckpointContactRows");
+    const Simulation sim = settledScene();
+    CheckpointWriter writer;
+    sim.save(writer);
+    writer.write(directory / "rows.ck");
+    const CheckpointReader file(directory / "rows.ck");
+    CheckpointSectionReader section = file.section("sim.contacts");
+    std::size_t springs = 0;
+    for (const ContactSet* set : {&sim.sphereContacts(), &sim.wallContacts()}) {
+        ASSERT_GT(set->size(), 0u);
+        std::vector<std::uint64_t> keys;
+        section.read(keys);
+        EXPECT_EQ(keys, set->keys);
+        ASSERT_EQ(section.readCount(5 * sizeof(Real)), set->size());
+        for (std::size_t k = 0; k < set->size(); ++k) {
+            const ShearHistory h = set->history[k];
+            for (const Real expected : {h.shearForce.x(), h.shearForce.y(), h.shearForce.z(),
+                                        h.slidingDistance, h.frictionalWork})
+                EXPECT_EQ(section.read<Real>(), expected) << "history of contact " << k;
+            springs += h.shearForce.squaredNorm() > 0;
+        }
+        ASSERT_EQ(section.readCount(3 * sizeof(Real)), set->size());
+        for (std::size_t k = 0; k < set->size(); ++k) {
+            const ContactOutput o = set->output[k];
+            for (const Real expected : {o.normalForce, o.sliding, o.overlap})
+                EXPECT_EQ(section.read<Real>(), expected) << "output of contact " << k;
+        }
+    }
+    EXPECT_GT(springs, 0u); // the rows hold springs, not only zeros
 }
 
 TEST(SimulationCheckpoint, RefusesTruncatedOrFlippedFilesNamingTheSection) {
