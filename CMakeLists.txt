@@ -62,6 +62,14 @@ if(ABRADE_MARCH)
 endif()
 
 file(GLOB_RECURSE ABRADE_SOURCES CONFIGURE_DEPENDS src/abrade/*.cpp)
+# The stages of a step first, so that they make one unity batch (below) whatever files are
+# added: split over two batches, the motion stage calls the travel measurement of the build
+# stage once per body and step instead of inlining it (B1 1000 20% slower).
+set(ABRADE_STEP_STAGES BuildStage ContactStage MeshWallStage MotionStage)
+list(TRANSFORM ABRADE_STEP_STAGES PREPEND ${PROJECT_SOURCE_DIR}/src/abrade/sim/)
+list(TRANSFORM ABRADE_STEP_STAGES APPEND .cpp)
+list(REMOVE_ITEM ABRADE_SOURCES ${ABRADE_STEP_STAGES})
+list(PREPEND ABRADE_SOURCES ${ABRADE_STEP_STAGES})
 add_library(abrade_lib ${ABRADE_SOURCES})
 target_include_directories(abrade_lib PUBLIC src)
 target_link_libraries(abrade_lib PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt

@@ -6,6 +6,7 @@
 
 #include "Commands.hpp"
 
+#include "abrade/core/SpatialOrder.hpp"
 #include "abrade/io/BenchState.hpp"
 #include "abrade/io/CheckpointReader.hpp"
 #include "abrade/shape/ClumpTemplate.hpp"
@@ -52,10 +53,14 @@ void addBox(Simulation& sim, Real side, MaterialId material) {
     sim.addPlane(Vec3(0, side, 0), Vec3(0, -1, 0), material);
 }
 
+// The bodies are numbered along bisectionOrder, not in the files' lattice order: z-layer by
+// z-layer, which puts the boundary between two threads' ranges across the packing's largest
+// section (docs/performance.md, "A numbering that follows space"). The same bodies, so the
+// same physics; the sums over a sphere's contacts are taken in another order.
 void addSpheres(Simulation& sim, const BenchOptions& o, MaterialId material) {
     const SphereState state = readSphereState(o.statePath);
-    for (std::size_t i = 0; i < state.centres.size(); ++i)
-        sim.addSphere(state.centres[i], state.radii[i], material);
+    for (const std::int32_t i : bisectionOrder(state.centres))
+        sim.addSphere(state.centres[std::size_t(i)], state.radii[std::size_t(i)], material);
     addBox(sim, state.boxSide, material);
 }
 
@@ -65,7 +70,8 @@ void addClumps(Simulation& sim, const BenchOptions& o, MaterialId material) {
     for (std::size_t k = 0; k < state.templateCentres.size(); ++k)
         members.push_back(Sphere{state.templateCentres[k], state.templateRadii[k]});
     const TemplateFit fit = makeClumpTemplate(members);
-    for (std::size_t c = 0; c < state.positions.size(); ++c) {
+    for (const std::int32_t i : bisectionOrder(state.positions)) {
+        const std::size_t c = std::size_t(i);
         // The file places the template's own frame; the body frame sits inside it.
         const Real s = state.scales[c];
         const Quat& q = state.orientations[c];

@@ -85,6 +85,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/contact/TriangleGridTest.cpp
   ${ABRADE_UNIT}/core/RowsToLanesTest.cpp
   ${ABRADE_UNIT}/core/SeededRandomTest.cpp
+  ${ABRADE_UNIT}/core/SpatialOrderTest.cpp
   ${ABRADE_UNIT}/io/AtomicFileTest.cpp
   ${ABRADE_UNIT}/io/Base64Test.cpp
   ${ABRADE_UNIT}/io/BenchStateTest.cpp
