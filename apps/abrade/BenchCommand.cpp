@@ -5,6 +5,7 @@
 /// Prints one JSON line; only the time-stepping loop is timed.
 
 #include "Commands.hpp"
+#include "OptionChecks.hpp"
 
 #include "abrade/core/SpatialOrder.hpp"
 #include "abrade/io/BenchState.hpp"
@@ -140,11 +141,11 @@ void registerBenchCommand(CLI::App& app) {
         ->check(CLI::ExistingFile);
     cmd->add_option("--steps", options->steps, "number of time steps")
         ->required()
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--threads", options->threads, "OpenMP threads")->check(CLI::PositiveNumber);
+        ->check(kPositive);
+    cmd->add_option("--threads", options->threads, "OpenMP threads")->check(kPositive);
     cmd->add_option("--skin", options->skin,
                     "Verlet skin, m (default: the engine's, or the checkpoint's)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->callback([options] { runBench(*options); });
 }
 

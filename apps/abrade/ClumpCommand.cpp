@@ -4,6 +4,7 @@
 /// goes next to the mesh as MESH.clump.txt.
 
 #include "Commands.hpp"
+#include "OptionChecks.hpp"
 
 #include "abrade/io/ClumpTemplateFile.hpp"
 #include "abrade/io/StlReader.hpp"
@@ -79,8 +80,7 @@ void registerClumpCommand(CLI::App& app) {
     cmd->add_option("mesh", options->mesh, "closed surface mesh (ASCII or binary STL, m)")
         ->required()
         ->check(CLI::ExistingFile);
-    cmd->add_option("--spheres", options->spheres, "largest number of spheres")
-        ->check(CLI::PositiveNumber);
+    cmd->add_option("--spheres", options->spheres, "largest number of spheres")->check(kPositive);
     cmd->add_option("--out", options->out, "template file to write (default MESH.clump.txt)");
     cmd->callback([options] { runClump(*options); });
 }

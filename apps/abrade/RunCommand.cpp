@@ -4,6 +4,7 @@
 /// the state (exit code 3).
 
 #include "Commands.hpp"
+#include "OptionChecks.hpp"
 
 #include "TriaxialRun.hpp"
 
@@ -115,10 +116,10 @@ void registerRunCommand(CLI::App& app) {
     cmd->add_option("experiment", options->experiment, "experiment file (TOML)")->required();
     cmd->add_option("--out", options->outDir, "output folder (default: output.directory)");
     cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_option("--jobs", options->jobs,
                     "triaxial: series and shear tests run at once (processes)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->add_flag("--resume", options->resume,
                   "triaxial: continue from the checkpoints and results in the output folder "
                   "(each checked against the settings it was made with)");

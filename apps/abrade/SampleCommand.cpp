@@ -6,6 +6,7 @@
 /// OUT/sample/fault.ckpt and a VTK frame of the state instead (exit code 3).
 
 #include "Commands.hpp"
+#include "OptionChecks.hpp"
 
 #include "abrade/config/TriaxialExperimentLoader.hpp"
 #include "abrade/io/AtomicFile.hpp"
@@ -69,7 +70,7 @@ void registerSampleCommand(CLI::App& app) {
     cmd->add_flag("--resume", options->resume,
                   "continue an interrupted preparation from OUT/sample/preparation.ckpt");
     cmd->add_option("--threads", options->threads, "OpenMP threads (default: run.threads)")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositive);
     cmd->callback([options] { makeSample(*options); });
 }
 

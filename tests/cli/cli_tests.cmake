@@ -99,3 +99,18 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(cli_triaxial_sigkill_resume PROPERTIES ENVIRONMENT OMP_WAIT_POLICY=PASSIVE
                                                               TIMEOUT 600)
 endif()
+
+# Counts and lengths on the command line must be > 0, and the message says so (not CLI11's
+# range with the largest double in 309 digits). ARGS: the program's arguments, separated by |.
+function(abrade_option_test name args expect)
+  add_test(NAME cli_option_${name}
+           COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> "-DARGS=${args}"
+                   "-DEXPECT=${expect}" -P ${ABRADE_CLI_DIR}/expect_option_error.cmake)
+endfunction()
+set(ABRADE_ANY_FILE ${ABRADE_CLI_DIR}/good/tiny.toml)
+abrade_option_test(bench_steps_zero "bench|b1d|--state|${ABRADE_ANY_FILE}|--steps|0"
+                   "--steps: expected a number > 0, got 0\n")
+abrade_option_test(bench_skin_negative "bench|b1d|--state|${ABRADE_ANY_FILE}|--steps|5|--skin|-1e-3"
+                   "--skin: expected a number > 0, got -1e-3")
+abrade_option_test(run_threads_not_a_number "run|${ABRADE_ANY_FILE}|--threads|zero"
+                   "--threads: expected a number > 0, got 'zero'")
