@@ -105,7 +105,7 @@ endif()
 function(abrade_option_test name args expect)
   add_test(NAME cli_option_${name}
            COMMAND ${CMAKE_COMMAND} -DABRADE=$<TARGET_FILE:abrade> "-DARGS=${args}"
-                   "-DEXPECT=${expect}" -P ${ABRADE_CLI_DIR}/expect_option_error.cmake)
+                   "-DEXPECT=${expect}" -P ${ABRADE_CLI_DIR}/expect_bad_input_exit.cmake)
 endfunction()
 set(ABRADE_ANY_FILE ${ABRADE_CLI_DIR}/good/tiny.toml)
 abrade_option_test(bench_steps_zero "bench|b1d|--state|${ABRADE_ANY_FILE}|--steps|0"

@@ -26,22 +26,10 @@ endif()
 # A fresh output directory: it must still not exist when the program has failed.
 file(REMOVE_RECURSE "${OUT}")
 
-execute_process(
-  COMMAND "${ABRADE}" ${COMMAND} "${INPUT}" --out "${OUT}"
-  RESULT_VARIABLE exit_code
-  OUTPUT_VARIABLE standard_output
-  ERROR_VARIABLE standard_error
-  TIMEOUT 60)
-set(output "${standard_output}${standard_error}")
-
-if(NOT exit_code STREQUAL "2")
-  message(FATAL_ERROR "expected exit code 2 (bad input), got '${exit_code}'. Output:\n${output}")
-endif()
+set(ARGS "${COMMAND}|${INPUT}|--out|${OUT}")
+include(${CMAKE_CURRENT_LIST_DIR}/expect_bad_input_exit.cmake)
 if(NOT output MATCHES "abrade: error: ")
   message(FATAL_ERROR "expected a line 'abrade: error: ...'. Output:\n${output}")
-endif()
-if(NOT output MATCHES "${EXPECT}")
-  message(FATAL_ERROR "expected the message to match\n  ${EXPECT}\nOutput:\n${output}")
 endif()
 if(EXISTS "${OUT}")
   message(FATAL_ERROR "expected nothing written on bad input, but ${OUT} exists")

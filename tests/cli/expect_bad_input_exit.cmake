@@ -1,11 +1,12 @@
-# Runs `ABRADE ARGS...` (ARGS separated by |) and checks that a bad command-line value is refused as
-# bad input: exit code 2 and a message matching EXPECT.
+# Runs `ABRADE ARGS...` (ARGS separated by |) and checks that it is refused as bad input: exit
+# code 2 and a message matching EXPECT (the output is left in `output` for a script that
+# includes this one and checks more).
 #
-#   cmake -DABRADE=<program> "-DARGS=bench|b1d|..." -DEXPECT=<regex> -P expect_option_error.cmake
+#   cmake -DABRADE=<program> "-DARGS=bench|b1d|..." -DEXPECT=<regex> -P expect_bad_input_exit.cmake
 
 foreach(variable ABRADE ARGS EXPECT)
   if(NOT DEFINED ${variable})
-    message(FATAL_ERROR "expect_option_error.cmake: -D${variable}=... is required")
+    message(FATAL_ERROR "expect_bad_input_exit.cmake: -D${variable}=... is required")
   endif()
 endforeach()
 
