@@ -63,8 +63,8 @@ endif()
 
 file(GLOB_RECURSE ABRADE_SOURCES CONFIGURE_DEPENDS src/abrade/*.cpp)
 # The stages of a step first, so that they make one unity batch (below) whatever files are
-# added: split over two batches, the motion stage calls the travel measurement of the build
-# stage once per body and step instead of inlining it (B1 1000 20% slower).
+# added: a new source that moved MotionStage.cpp into the next batch made B1 20% slower and
+# B1d 1000 4% (docs/performance.md, "A numbering that follows space").
 set(ABRADE_STEP_STAGES BuildStage ContactStage MeshWallStage MotionStage)
 list(TRANSFORM ABRADE_STEP_STAGES PREPEND ${PROJECT_SOURCE_DIR}/src/abrade/sim/)
 list(TRANSFORM ABRADE_STEP_STAGES APPEND .cpp)
