@@ -13,7 +13,8 @@ namespace abrade {
 namespace spatial_order_test {
 
 /// The points of an nx × ny × nz lattice of spacing 1, numbered z-layer by z-layer, each
-/// nudged by a small amount that differs from point to point (no two share a coordinate).
+/// nudged by less than 1e-3 (97 different nudges in turn), so that sides of equal length in the
+/// lattice differ a little, as in a real packing.
 std::vector<Vec3> lattice(int nx, int ny, int nz) {
     std::vector<Vec3> points;
     for (int z = 0; z < nz; ++z)
@@ -51,8 +52,8 @@ TEST(SpatialOrder, IsAPermutation) {
 TEST(SpatialOrder, CutsEachRangeAcrossItsLongestSide) {
     // 16 × 8 × 4 points numbered in z-layers, like a settled packing: the first cut is across
     // x (the halves x < 8 and x ≥ 8, whose boundary is 8 × 4 points, not the 16 × 8 of a cut
-    // across z), then across x or y (8 × 8 × 4: x, the first of the longest, by convention),
-    // and so on: at every level each range of ids lies wholly on one side of its sibling.
+    // across z), then across x or y (8 × 8 × 4, whichever the nudges make longer), and so on:
+    // at every level each range of ids lies wholly on one side of its sibling.
     const std::vector<Vec3> points = lattice(16, 8, 4);
     const std::vector<std::int32_t> order = bisectionOrder(points);
     const auto [lowA, highA] = boxOf(points, order, 0, 256);
