@@ -117,6 +117,7 @@ add_executable(abrade_sanitized_tests
   ${ABRADE_UNIT}/shape/TriangleMeshTest.cpp
   ${ABRADE_UNIT}/shape/UnionMassPropertiesTest.cpp
   ${ABRADE_UNIT}/sim/BodyMotionTest.cpp
+  ${ABRADE_UNIT}/sim/BodyNumberingTest.cpp
   ${ABRADE_UNIT}/sim/MeshClearanceTest.cpp
   ${ABRADE_UNIT}/sim/MeshWallLoadsTest.cpp
   ${ABRADE_UNIT}/sim/MeshWallTest.cpp
