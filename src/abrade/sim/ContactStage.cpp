@@ -37,20 +37,29 @@ struct LawArrays {
     Real dt;
 };
 
-// What contact k keeps after the law, the same for every law: a contact that does not touch
-// gets no force and loses its shear spring, and keeps its ΣS and ΣW. (sx, sy, sz), slide and
-// work are the law's shear force, ΣS and ΣW (wasSlide and wasWork those it started from), fn,
-// sliding and overlap its F_n, S and δ. Returns the factor of the force and torque, 1 or 0.
-// Inline, in the laws' vectorised loops: multiplications and selects.
-inline Real settleContact(const LawArrays& arrays, bool touches, std::int64_t k, Real sx, Real sy,
-                          Real sz, Real slide, Real work, Real wasSlide, Real wasWork, Real fn,
-                          Real sliding, Real overlap) {
+// Contact k's law over the step, the same for every law: its spring turned with the contact
+// (law::rotateShear), then Hertz–Mindlin with the Coulomb cap (law::hertzMindlin) from its unit
+// normal n (A to B), overlap δ, R*, tangential increment du and twist. Its columns keep the
+// outcome: a contact that does not touch gets no force and loses its spring, and keeps its ΣS
+// and ΣW. Returns the factor of the force and torque, 1 or 0, and in (fx, fy, fz) the force on
+// B, already times that factor. Inline, in the laws' vectorised loops: arithmetic and selects.
+inline Real contactStep(const LawArrays& arrays, std::int64_t k, bool touches, Real nx, Real ny,
+                        Real nz, Real overlap, Real effRadius, Real dux, Real duy, Real duz,
+                        Real twist, const PairParams& pair, Real& fx, Real& fy, Real& fz) {
+    Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
+    const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
+    Real slide = wasSlide, work = wasWork;
+    law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
+    Real fn, sliding, kn, ks;
+    law::hertzMindlin(nx, ny, nz, overlap, effRadius, dux, duy, duz, pair, sx, sy, sz, slide, work,
+                      fx, fy, fz, fn, sliding, kn, ks);
     const Real keep = touches ? Real(1) : Real(0);
     arrays.shearX[k] = keep * sx, arrays.shearY[k] = keep * sy, arrays.shearZ[k] = keep * sz;
     arrays.slidingDistance[k] = touches ? slide : wasSlide;
     arrays.frictionalWork[k] = touches ? work : wasWork;
     arrays.normalForce[k] = keep * fn, arrays.sliding[k] = keep * sliding;
     arrays.overlap[k] = overlap;
+    fx *= keep, fy *= keep, fz *= keep;
     return keep;
 }
 
@@ -175,17 +184,10 @@ void lawOverBlock(const PairArrays& arrays, std::int64_t start, int count, PairB
         const Real rn = rx * nx + ry * ny + rz * nz;
         const Real dux = (rx - rn * nx) * dt, duy = (ry - rn * ny) * dt, duz = (rz - rn * nz) * dt;
         const Real twist = 0.5 * dt * (nx * (wax + wbx) + ny * (way + wby) + nz * (waz + wbz));
-        Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
-        const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
-        Real slide = wasSlide, work = wasWork;
-        law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
-        Real fxk, fyk, fzk, fn, sliding, kn, ks;
-        law::hertzMindlin(nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz,
-                          Uniform ? uniform : PairParams{eStar[i], gStar[i], friction[i]}, sx, sy,
-                          sz, slide, work, fxk, fyk, fzk, fn, sliding, kn, ks);
-        const Real keep = settleContact(arrays, touches, k, sx, sy, sz, slide, work, wasSlide,
-                                        wasWork, fn, sliding, overlap);
-        fxk *= keep, fyk *= keep, fzk *= keep;
+        Real fxk, fyk, fzk;
+        const Real keep = contactStep(
+            arrays, k, touches, nx, ny, nz, overlap, ra * rb / reach, dux, duy, duz, twist,
+            Uniform ? uniform : PairParams{eStar[i], gStar[i], friction[i]}, fxk, fyk, fzk);
         // Both contact arms lie along n, so each torque is −arm · (n × F).
         block.fx[i] = fxk, block.fy[i] = fyk, block.fz[i] = fzk;
         block.tx[i] = ny * fzk - nz * fyk;
@@ -234,7 +236,7 @@ struct PlaneBlock {
 
 // The law over sphere–plane contacts [start, start + count), the plane as body A and the sphere
 // as B: the arithmetic of sphereWallStep (law::wallIncrement, law::wallTorque), branch-free like
-// lawOverBlock so that it vectorises, each contact settled by settleContact. `pairOf(plane,
+// lawOverBlock so that it vectorises, each contact stepped by contactStep. `pairOf(plane,
 // sphere)` gives the pair constants.
 template <class PairOf>
 void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
@@ -273,17 +275,9 @@ void planeLawOverBlock(const PlaneArrays& arrays, std::int64_t start, int count,
         law::wallIncrement(nx, ny, nz, arm, S.vx[i], S.vy[i], S.vz[i], S.wx[i], S.wy[i], S.wz[i],
                            block.velocity[0][i], block.velocity[1][i], block.velocity[2][i], dt,
                            dux, duy, duz, twist);
-        Real sx = arrays.shearX[k], sy = arrays.shearY[k], sz = arrays.shearZ[k];
-        const Real wasSlide = arrays.slidingDistance[k], wasWork = arrays.frictionalWork[k];
-        Real slide = wasSlide, work = wasWork;
-        law::rotateShear(nx, ny, nz, twist, sx, sy, sz);
-        Real fx, fy, fz, fn, sliding, kn, ks;
-        law::hertzMindlin(nx, ny, nz, overlap, radius, dux, duy, duz,
-                          PairParams{block.eStar[i], block.gStar[i], block.friction[i]}, sx, sy, sz,
-                          slide, work, fx, fy, fz, fn, sliding, kn, ks);
-        const Real keep = settleContact(arrays, touches, k, sx, sy, sz, slide, work, wasSlide,
-                                        wasWork, fn, sliding, overlap);
-        fx *= keep, fy *= keep, fz *= keep;
+        Real fx, fy, fz;
+        contactStep(arrays, k, touches, nx, ny, nz, overlap, radius, dux, duy, duz, twist,
+                    PairParams{block.eStar[i], block.gStar[i], block.friction[i]}, fx, fy, fz);
         load[0][i] = fx, load[1][i] = fy, load[2][i] = fz;
         law::wallTorque(nx, ny, nz, arm, fx, fy, fz, load[3][i], load[4][i], load[5][i]);
     }
